@@ -1,0 +1,94 @@
+# MotionGPT in C++ — top-level build.
+#
+# One library per top-level folder (dataprep <- checkpoints <- trainer <- pipeline).
+# Each library is made of *components*: every subfolder with a CMakeLists.txt is one
+# static library (`mg_<library>_<component>`), so a change in one component only
+# rebuilds that component and what links it. See README "Architecture".
+cmake_minimum_required(VERSION 3.18)
+project(motiongpt LANGUAGES C CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+# Release-quality speed, asserts kept on (NDEBUG off): internal invariants stay checked.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1")
+
+option(MOTIONGPT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MOTIONGPT_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(MOTIONGPT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(MOTIONGPT_FIXTURES "${CMAKE_SOURCE_DIR}/../shared/fixtures" CACHE PATH
+    "Folder with the shared fixtures (tests skip when it is absent)")
+
+find_package(Threads REQUIRED)
+find_package(Torch REQUIRED)
+find_package(MPI REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_library(SENTENCEPIECE_LIB sentencepiece REQUIRED)
+find_library(SENTENCEPIECE_TRAIN_LIB sentencepiece_train REQUIRED)
+find_path(SENTENCEPIECE_INCLUDE sentencepiece_processor.h REQUIRED)
+
+add_library(mg_sentencepiece INTERFACE)
+target_link_libraries(mg_sentencepiece INTERFACE ${SENTENCEPIECE_LIB} ${SENTENCEPIECE_TRAIN_LIB})
+target_include_directories(mg_sentencepiece INTERFACE ${SENTENCEPIECE_INCLUDE})
+
+add_library(mg_hdf5 INTERFACE)
+target_link_libraries(mg_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
+target_include_directories(mg_hdf5 INTERFACE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(mg_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
+
+# Warnings for our code only.
+add_library(mg_warnings INTERFACE)
+target_compile_options(mg_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter)
+
+# libtorch: every TU that includes <torch/torch.h> costs ~20 s here, so they share one
+# precompiled header. Components that use torch call mg_use_torch(<target>).
+add_library(mg_torch_pch STATIC ${CMAKE_SOURCE_DIR}/trainer/torch_pch.cpp)
+target_link_libraries(mg_torch_pch PUBLIC ${TORCH_LIBRARIES})
+target_compile_options(mg_torch_pch PUBLIC ${TORCH_CXX_FLAGS_LIST})
+target_precompile_headers(mg_torch_pch PRIVATE <torch/torch.h>)
+function(mg_use_torch target)
+  target_link_libraries(${target} PUBLIC ${TORCH_LIBRARIES})
+  target_precompile_headers(${target} REUSE_FROM mg_torch_pch)
+endfunction()
+
+# mg_component(NAME <lib>_<component> SOURCES... DEPS ...): a static library of one
+# component, with the repository root as include root (#include "dataprep/npy/npy.h").
+function(mg_component name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_library(mg_${name} STATIC ${srcs})
+  target_include_directories(mg_${name} PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(mg_${name} PUBLIC ${ARG_DEPS} PRIVATE mg_warnings)
+endfunction()
+
+# Every subfolder of a library folder that has a CMakeLists.txt is a component.
+function(mg_add_components dir)
+  file(GLOB children RELATIVE ${CMAKE_SOURCE_DIR}/${dir} ${CMAKE_SOURCE_DIR}/${dir}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/${child}/CMakeLists.txt)
+      add_subdirectory(${dir}/${child})
+    endif()
+  endforeach()
+endfunction()
+
+mg_add_components(dataprep)
+mg_add_components(checkpoints)
+mg_add_components(trainer)
+add_subdirectory(pipeline)
+
+if(MOTIONGPT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(MOTIONGPT_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

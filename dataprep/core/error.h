@@ -1,0 +1,47 @@
+#pragma once
+// One exception type for the whole project. It carries where the problem is (file,
+// dataset/field, row) and a hint, so `main` can print one clear line and choose the exit
+// code: 2 for bad input or config (the user can fix it), 1 for internal failures.
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace mg {
+
+enum class ErrorKind { BadInput, Internal };
+
+class Error : public std::runtime_error {
+ public:
+  Error(ErrorKind kind, std::string message);
+
+  ErrorKind kind() const { return kind_; }
+  int exit_code() const { return kind_ == ErrorKind::BadInput ? 2 : 1; }
+
+  // Context setters return *this so a throw site reads like a sentence:
+  //   throw bad_input("expected 263 columns").file(p).field("/features").row(12);
+  Error& file(const std::string& path);
+  Error& field(const std::string& name);
+  Error& row(int64_t index);
+  Error& hint(const std::string& text);
+
+  const std::string& message() const { return message_; }
+  const std::string& file_path() const { return file_; }
+  const std::string& field_name() const { return field_; }
+  // "FILE: FIELD: row N: MESSAGE (hint: ...)"; what() returns the same text.
+  const char* what() const noexcept override;
+
+ private:
+  void rebuild();
+  ErrorKind kind_;
+  std::string message_, file_, field_, hint_;
+  std::optional<int64_t> row_;
+  std::string full_;
+};
+
+// Bad user input or config: exit code 2.
+Error bad_input(const std::string& message);
+// A broken invariant of our own: exit code 1.
+Error internal_error(const std::string& message);
+
+}  // namespace mg

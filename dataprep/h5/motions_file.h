@@ -1,0 +1,52 @@
+#pragma once
+// motions.h5 (written by `prepare`, read by vqvae-train, tokenize, instruct, evaluate).
+// Layout, version 1 (DESIGN.md section 3; spec page docs in README "File formats"):
+//   attrs  format="motiongpt.motions", version=1, dataset, fps, joints, feature_dim,
+//          stats ("dataset"|"meta"), inputs_sha256 (JSON object path -> sha256), config
+//   /ids                 (N) vlen utf-8; mirrored ids keep the `M` prefix
+//   /features            (sumR, D) float32, chunked
+//   /offsets             (N+1) int64; clip i is rows [offsets[i], offsets[i+1])
+//   /mean, /std          (D) float32 — the statistics chosen by `stats`
+//   /mean_dataset, /std_dataset, /mean_meta, /std_meta  (D) float32 — both conventions
+//   /captions/text       (C) vlen utf-8
+//   /captions/tokens     (C) vlen utf-8 ("word/POS ..." or "")
+//   /captions/motion     (C) int32 index into /ids
+//   /captions/start, /captions/end   (C) float64 seconds (0,0 = whole clip)
+//   /splits/train, /splits/val, /splits/test   int32 indices into /ids
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace mg {
+
+struct MotionsFile {
+  std::string dataset;     // humanml3d | kit | bvh | synthetic
+  double fps = 20;
+  int joints = 22;
+  int feature_dim = 263;
+  std::string stats = "dataset";
+  std::vector<std::string> ids;
+  std::vector<float> features;          // (sumR, D)
+  std::vector<int64_t> offsets;         // (N+1)
+  std::vector<float> mean, std;         // (D) selected convention
+  std::vector<float> mean_dataset, std_dataset, mean_meta, std_meta;
+  std::vector<std::string> caption_text, caption_tokens;
+  std::vector<int32_t> caption_motion;
+  std::vector<double> caption_start, caption_end;
+  std::map<std::string, std::vector<int32_t>> splits;  // train / val / test
+  std::map<std::string, std::string> inputs_sha256;    // input path -> sha256
+  std::string config_yaml;                              // resolved config that made it
+
+  int64_t clips() const { return int64_t(ids.size()); }
+  int64_t rows(int64_t clip) const { return offsets[clip + 1] - offsets[clip]; }
+  const float* clip_features(int64_t clip) const { return features.data() + offsets[clip] * feature_dim; }
+};
+
+// Writes atomically (`path.partial` then rename). Validates consistency first.
+void write_motions(const std::string& path, const MotionsFile& m);
+// Reads and validates (format, version, shapes, offsets monotone, indices in range);
+// throws mg::Error (BadInput) naming the file and the dataset on any problem.
+MotionsFile read_motions(const std::string& path);
+
+}  // namespace mg

@@ -1,0 +1,29 @@
+#pragma once
+// NumPy .npy files (format 1.0/2.0/3.0 read; 1.0 written, data at a 64-byte-aligned
+// offset, as numpy.save does). Reading accepts little-endian C-order <f4 / <f8 (and <i8,
+// <i4, <i2 for code files) and rejects everything else with an mg::Error (BadInput)
+// naming the file and the header field (truncated or garbled header, big-endian,
+// Fortran order, unsupported dtype, data shorter than the shape).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mg {
+
+struct NpyArray {
+  std::vector<int64_t> shape;
+  std::string dtype;          // as in the file: "<f4", "<f8", "<i8", ...
+  std::vector<double> data;   // values converted to double, row-major
+  int64_t size() const;       // product of shape
+};
+
+NpyArray read_npy(const std::string& path);
+// Float32 view: converts <f8 to float32 (lossless for HumanML3D files, check C-01).
+std::vector<float> read_npy_f32(const std::string& path, std::vector<int64_t>* shape = nullptr);
+
+// Writes atomically; dtype "<f4" or "<f8" for floats, "<i8" for write_npy_i64.
+void write_npy_f32(const std::string& path, const float* data, const std::vector<int64_t>& shape);
+void write_npy_f64(const std::string& path, const double* data, const std::vector<int64_t>& shape);
+void write_npy_i64(const std::string& path, const int64_t* data, const std::vector<int64_t>& shape);
+
+}  // namespace mg

@@ -1,0 +1,34 @@
+#pragma once
+// `data:` — options of the `prepare` stage (dataset source -> motions.h5).
+#include <string>
+
+namespace mg {
+
+struct SyntheticOptions {
+  int clips_per_family = 24;   // clips for each action family (walk, run, jump, ...)
+  int seed = 7;                // the generator's own seed (the dataset is deterministic)
+  double val_fraction = 0.1;   // share of clips in val, and in test
+};
+
+struct BvhOptions {
+  std::string dir;             // folder of *.bvh files
+  std::string captions;        // side file: one line per clip "<file stem>#<caption>"
+  double scale = 0.0;          // metres per BVH unit; 0 = CMU default (0.056444)
+};
+
+struct PrepareOptions {
+  std::string source = "synthetic";  // humanml3d | kit | bvh | synthetic
+  std::string root;                  // dataset folder (humanml3d / kit layouts)
+  std::string input = "joints";      // joints (raw positions, extracted here) | features
+  bool mirror = false;               // make `M` ids from joints when the files lack them
+  int min_len = 0;                   // minimum feature rows (0 = dataset default: 40 / 24)
+  int max_len = 200;                 // clips must have fewer rows than this
+  std::string stats = "dataset";     // dataset (Mean/Std of HumanML3D) | meta (evaluator /25)
+  std::string mean_file;             // optional: load Mean/Std instead of computing them
+  std::string std_file;
+  std::string output = "motions.h5"; // relative to run.work_dir
+  SyntheticOptions synthetic;
+  BvhOptions bvh;
+};
+
+}  // namespace mg

@@ -1,0 +1,28 @@
+# pipeline: the `motiongpt` CLI, the typed config and the stage runner.
+file(GLOB config_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/*.cpp)
+file(GLOB stage_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stages/*.cpp)
+
+# configs/demo.yaml is compiled in: `motiongpt pipeline run` without a file uses it.
+set(demo_yaml ${CMAKE_SOURCE_DIR}/configs/demo.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${demo_yaml})
+file(READ ${demo_yaml} MG_DEMO_YAML)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_demo.cpp CONTENT
+"// Generated from configs/demo.yaml by pipeline/CMakeLists.txt.
+#include \"pipeline/config/config.h\"
+namespace mg {
+const std::string& embedded_demo_config() {
+  static const std::string text = R\"MGDEMO(@MG_DEMO_YAML@)MGDEMO\";
+  return text;
+}
+}  // namespace mg
+" @ONLY)
+
+add_library(mg_pipeline STATIC ${config_srcs} ${stage_srcs} ${CMAKE_CURRENT_BINARY_DIR}/embedded_demo.cpp)
+target_include_directories(mg_pipeline PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(mg_pipeline PUBLIC yaml-cpp spdlog::spdlog mg_dataprep_core mg_dataprep_prepare
+                      PRIVATE mg_warnings)
+
+add_executable(motiongpt ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/cli/blas_check.cpp)
+target_link_libraries(motiongpt PRIVATE mg_pipeline mg_warnings ${CMAKE_DL_LIBS})
+set_target_properties(motiongpt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

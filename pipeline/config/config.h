@@ -1,0 +1,52 @@
+#pragma once
+// The whole configuration of a run: one typed struct per YAML section. Loading is strict
+// (see binder.h); `dump()` gives the resolved YAML that `config show` prints and that is
+// stored with every output.
+#include <string>
+#include <vector>
+
+#include "dataprep/instruct/instruct_options.h"
+#include "dataprep/prepare/prepare_options.h"
+#include "pipeline/config/run_options.h"
+#include "trainer/evaluate/evaluate_options.h"
+#include "trainer/finetune/finetune_options.h"
+#include "trainer/generate/generate_options.h"
+#include "trainer/llama/lora_options.h"
+#include "trainer/llama/model_options.h"
+#include "trainer/vqvae/tokenize_options.h"
+#include "trainer/vqvae/vqvae_options.h"
+
+namespace mg {
+
+struct Config {
+  RunOptions run;
+  PrepareOptions data;
+  VqvaeOptions vqvae;
+  TokenizeOptions tokenize;
+  InstructOptions instruct;
+  ModelOptions model;
+  LoraOptions lora;
+  FinetuneOptions finetune;
+  GenerateOptions generate;
+  EvaluateOptions evaluate;
+
+  std::string source;  // where it was loaded from ("<embedded demo>" or a path)
+
+  // Resolves a path of the config: absolute stays, otherwise relative to run.work_dir.
+  std::string in_work_dir(const std::string& path) const;
+};
+
+// Loads FILE (or the embedded demo when `file` is empty), applies `--set` overrides,
+// binds strictly. Throws mg::Error (exit 2) naming the key path on any problem.
+Config load_config(const std::string& file, const std::vector<std::string>& overrides = {});
+// Parses YAML text (used by load_config and by tests).
+Config parse_config(const std::string& yaml_text, const std::string& source,
+                    const std::vector<std::string>& overrides = {});
+
+// Resolved YAML of the whole config, or of one section ("vqvae") when given.
+std::string dump_config(const Config& c, const std::string& section = "");
+
+// The text of configs/demo.yaml, compiled into the binary.
+const std::string& embedded_demo_config();
+
+}  // namespace mg

@@ -1,0 +1,64 @@
+#pragma once
+// A stage is one recipe of the pipeline (prepare, vqvae-train, ...) or a stand-alone
+// command (export, decode, lm, ...). Each lives in its own <name>_stage.cpp and is listed
+// once in registry.cpp. The stage runner uses `inputs`/`outputs` to decide whether a
+// stage is up to date: it records a stamp (sha256 of the stage's config sections and of
+// every input file) next to the outputs and skips the stage while the stamp matches.
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "pipeline/config/config.h"
+
+namespace mg {
+
+// A stage-specific command-line flag: `--name VALUE`, or `--name` alone for a switch.
+struct StageFlag {
+  std::string name;           // without the leading dashes
+  std::string help;
+  bool takes_value = true;
+  std::string default_value;  // used when the flag is absent
+};
+
+// Parsed flags for one invocation. get() returns the default for an absent flag.
+class StageArgs {
+ public:
+  StageArgs() = default;
+  StageArgs(std::map<std::string, std::string> values, std::vector<StageFlag> flags)
+      : values_(std::move(values)), flags_(std::move(flags)) {}
+  bool has(const std::string& name) const { return values_.count(name) > 0; }
+  std::string get(const std::string& name) const;
+  // Integer value; throws mg::Error (exit 2) naming the flag when it is not an integer.
+  int64_t get_int(const std::string& name) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+  void set_positional(std::vector<std::string> p) { positional_ = std::move(p); }
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::vector<StageFlag> flags_;
+  std::vector<std::string> positional_;
+};
+
+struct Stage {
+  std::string name;                    // CLI verb, e.g. "prepare"
+  std::string summary;                 // one line for `motiongpt --help`
+  std::string usage;                   // extra help text for `motiongpt NAME --help`
+  bool in_pipeline = false;            // part of `pipeline run`, in registry order
+  bool needs_config = true;            // false for commands that take only flags
+  std::vector<std::string> sections;   // config sections that affect the outputs
+  std::vector<StageFlag> flags;
+  // Files (or folders) the stage reads / writes, resolved from the config.
+  std::function<std::vector<std::string>(const Config&)> inputs;
+  std::function<std::vector<std::string>(const Config&)> outputs;
+  // Runs the stage; returns the process exit code (0 on success). Throws mg::Error on
+  // bad input. `args` holds the parsed flags.
+  std::function<int(const Config&, const StageArgs&)> run;
+};
+
+// Every stage and command, pipeline stages first in pipeline order.
+const std::vector<Stage>& all_stages();
+// nullptr if unknown.
+const Stage* find_stage(const std::string& name);
+
+}  // namespace mg

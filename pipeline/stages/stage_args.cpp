@@ -1,0 +1,26 @@
+#include "pipeline/stages/stage.h"
+
+#include "dataprep/core/error.h"
+
+namespace mg {
+
+std::string StageArgs::get(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it != values_.end()) return it->second;
+  for (const auto& f : flags_)
+    if (f.name == name) return f.default_value;
+  throw internal_error("StageArgs::get of undeclared flag --" + name);
+}
+
+int64_t StageArgs::get_int(const std::string& name) const {
+  const std::string v = get(name);
+  size_t pos = 0;
+  try {
+    long long x = std::stoll(v, &pos);
+    if (pos == v.size()) return x;
+  } catch (...) {
+  }
+  throw bad_input("expected an integer, got '" + v + "'").field("--" + name);
+}
+
+}  // namespace mg

@@ -1,0 +1,39 @@
+# Test suites: one folder per component (tests/<library>_<component>/ or tests/e2e/).
+# mg_test(<name> LABELS unit|integration|mpi DEPS <targets> [SOURCES ...]) builds one
+# GoogleTest executable from the folder's *.cpp and registers its cases with CTest.
+# Tests find the shared fixtures through MOTIONGPT_FIXTURES and the built CLI through
+# MOTIONGPT_BIN; tests/common/ holds helpers (fixture lookup, temp dirs, python oracles).
+add_library(mg_test_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_env.cpp)
+target_include_directories(mg_test_common PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(mg_test_common PUBLIC GTest::gtest mg_dataprep_core)
+target_compile_definitions(mg_test_common PRIVATE
+    MOTIONGPT_FIXTURES_DEFAULT="${MOTIONGPT_FIXTURES}"
+    MOTIONGPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    MOTIONGPT_BIN_DEFAULT="$<TARGET_FILE:motiongpt>")
+
+function(mg_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;DEPS;SOURCES" ${ARGN})
+  if(ARG_SOURCES)
+    set(srcs ${ARG_SOURCES})
+  else()
+    file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} mg_test_common GTest::gtest_main mg_warnings)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
+  gtest_discover_tests(${name}
+      DISCOVERY_MODE PRE_TEST
+      DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+                 ENVIRONMENT "MOTIONGPT_FIXTURES=${MOTIONGPT_FIXTURES};MOTIONGPT_BIN=$<TARGET_FILE:motiongpt>;OMP_NUM_THREADS=1")
+endfunction()
+
+file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT children)
+foreach(child ${children})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+    add_subdirectory(${child})
+  endif()
+endforeach()

@@ -1,0 +1,80 @@
+#include "tests/common/test_env.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace mg::test {
+namespace fs = std::filesystem;
+
+std::string fixtures_dir() {
+  const char* env = std::getenv("MOTIONGPT_FIXTURES");
+  std::string dir = env && *env ? env : MOTIONGPT_FIXTURES_DEFAULT;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return "";
+  return fs::weakly_canonical(dir).string();
+}
+
+std::string fixture(const std::string& rel) { return fixtures_dir() + "/" + rel; }
+
+std::string source_dir() { return MOTIONGPT_SOURCE_DIR; }
+
+std::string motiongpt_bin() {
+  const char* env = std::getenv("MOTIONGPT_BIN");
+  return env && *env ? env : MOTIONGPT_BIN_DEFAULT;
+}
+
+TempDir::TempDir(const std::string& tag) {
+  static std::atomic<int> counter{0};
+  fs::path base = fs::temp_directory_path() / "motiongpt-tests";
+  fs::create_directories(base);
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : tag;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.') c = '_';
+  path_ = (base / (name + "-" + std::to_string(::getpid()) + "-" +
+                   std::to_string(counter++))).string();
+  fs::remove_all(path_);
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  if (std::getenv("MOTIONGPT_KEEP_TMP")) return;
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+CommandResult run_command(const std::string& cmd) {
+  CommandResult r;
+  FILE* p = ::popen(("(" + cmd + ") 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  int status = ::pclose(p);
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status)) r.exit_code = 128 + WTERMSIG(status);
+  return r;
+}
+
+CommandResult run_python(const std::string& code) {
+  static std::atomic<int> counter{0};
+  fs::path file = fs::temp_directory_path() /
+                  ("mg-oracle-" + std::to_string(::getpid()) + "-" +
+                   std::to_string(counter++) + ".py");
+  { std::ofstream(file) << code; }
+  CommandResult r = run_command("python3 " + file.string());
+  fs::remove(file);
+  return r;
+}
+
+bool python_has(const std::string& modules) {
+  return run_command("python3 -c 'import " + modules + "'").exit_code == 0;
+}
+
+}  // namespace mg::test

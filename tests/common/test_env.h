@@ -1,0 +1,55 @@
+#pragma once
+// Shared test helpers: where the fixtures and the CLI are, scratch directories, and
+// running a command (the CLI, mpirun, or a python3 oracle) with its output captured.
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace mg::test {
+
+// Folder of ../shared/fixtures (env MOTIONGPT_FIXTURES overrides); empty if absent.
+std::string fixtures_dir();
+// fixtures_dir() + "/" + rel; calls GTEST_SKIP-compatible check through the macro below.
+std::string fixture(const std::string& rel);
+// Repository root (for configs/ and tests/ data).
+std::string source_dir();
+// Path to the built `motiongpt` executable.
+std::string motiongpt_bin();
+
+// A fresh empty directory under the build tree's temp area, removed at destruction
+// unless MOTIONGPT_KEEP_TMP is set.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag = "t");
+  ~TempDir();
+  const std::string& path() const { return path_; }
+  std::string operator/(const std::string& rel) const { return path_ + "/" + rel; }
+
+ private:
+  std::string path_;
+};
+
+struct CommandResult {
+  int exit_code = -1;     // the process's exit status, or 128+signal
+  std::string output;     // stdout and stderr together
+};
+// Runs `cmd` through /bin/sh with stderr merged into stdout.
+CommandResult run_command(const std::string& cmd);
+// Runs `python3 -c <code>` (code is passed through a temporary file) and returns it.
+CommandResult run_python(const std::string& code);
+// True if python3 can import all the given modules (e.g. "numpy,h5py").
+bool python_has(const std::string& modules);
+
+}  // namespace mg::test
+
+// Skips the current test when the shared fixtures are not available.
+#define MG_REQUIRE_FIXTURES()                                                          \
+  do {                                                                                 \
+    if (::mg::test::fixtures_dir().empty())                                            \
+      GTEST_SKIP() << "shared fixtures not found (set MOTIONGPT_FIXTURES)";            \
+  } while (0)
+
+#define MG_REQUIRE_PYTHON(mods)                                                        \
+  do {                                                                                 \
+    if (!::mg::test::python_has(mods)) GTEST_SKIP() << "python3 lacks " << (mods);     \
+  } while (0)

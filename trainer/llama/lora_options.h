@@ -1,0 +1,11 @@
+#pragma once
+// `lora: — LoRA adapters (issue 5)
+#include <string>
+#include <vector>
+
+namespace mg {
+
+struct LoraOptions {
+};
+
+}  // namespace mg
