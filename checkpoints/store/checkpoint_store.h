@@ -1,0 +1,43 @@
+#pragma once
+// Checkpoint directories (DESIGN.md section 3):
+//   <root>/step-000100/{...files..., MANIFEST.json}   MANIFEST: file -> {bytes, sha256}
+//   <root>/LATEST                                     name of the newest complete one
+// save() writes into `step-000100.partial/`, fsyncs every file, writes MANIFEST.json,
+// renames the directory, then replaces LATEST by write-temp + rename, then prunes to
+// keep_last. A crash at any point leaves the previous checkpoint intact and valid.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mg {
+
+class CheckpointStore {
+ public:
+  CheckpointStore(std::string root, int keep_last);
+
+  // `write_files(dir)` creates the checkpoint's files inside `dir` (plain writes; the
+  // store does the fsync/manifest/rename). Returns the final directory path.
+  std::string save(int64_t step, const std::function<void(const std::string& dir)>& write_files);
+
+  // The newest checkpoint whose manifest verifies (LATEST first, then by step
+  // descending); damaged ones are skipped with a warning naming the reason.
+  // nullopt when none is valid.
+  std::optional<std::string> latest_valid() const;
+  // Verifies one checkpoint directory; returns "" if valid, else the reason.
+  static std::string verify(const std::string& dir);
+  // Complete checkpoint directories, oldest first.
+  std::vector<std::string> list() const;
+  // Step number from a directory name "step-000100" (-1 if not one).
+  static int64_t step_of(const std::string& dir);
+
+  const std::string& root() const { return root_; }
+
+ private:
+  void prune() const;
+  std::string root_;
+  int keep_last_;
+};
+
+}  // namespace mg
