@@ -1,0 +1,1 @@
+mg_test(test_pipeline_config LABELS unit DEPS mg_pipeline)

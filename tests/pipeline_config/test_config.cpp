@@ -1,0 +1,113 @@
+// Strict config loading: unknown keys, wrong types and out-of-range values are errors
+// naming the key path; every shipped config loads; dumps read back identically.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "dataprep/core/atomic_file.h"
+#include "dataprep/core/error.h"
+#include "pipeline/config/binder.h"
+#include "pipeline/config/config.h"
+#include "tests/common/test_env.h"
+
+namespace mg {
+namespace {
+
+std::string error_of(const std::string& yaml, const std::vector<std::string>& sets = {}) {
+  try {
+    parse_config(yaml, "test.yaml", sets);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), 2);
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, UnknownKeyNamesPathAndNearestKey) {
+  std::string e = error_of("data:\n  sorce: kit\n");
+  EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("data.sorce"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'data.source'"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownSection) {
+  std::string e = error_of("dta:\n  source: kit\n");
+  EXPECT_NE(e.find("dta"), std::string::npos) << e;
+  EXPECT_NE(e.find("'data'"), std::string::npos) << e;
+}
+
+TEST(Config, WrongTypeNamesKey) {
+  std::string e = error_of("run:\n  seed: abc\n");
+  EXPECT_NE(e.find("run.seed"), std::string::npos) << e;
+  EXPECT_NE(e.find("integer"), std::string::npos) << e;
+  EXPECT_NE(error_of("run:\n  seed: 1.5\n").find("run.seed"), std::string::npos);
+  EXPECT_NE(error_of("data:\n  mirror: maybe\n").find("data.mirror"), std::string::npos);
+  EXPECT_NE(error_of("data:\n  synthetic: 3\n").find("data.synthetic"), std::string::npos);
+}
+
+TEST(Config, OutOfRangeAndChoice) {
+  std::string e = error_of("run:\n  threads: -1\n");
+  EXPECT_NE(e.find("run.threads"), std::string::npos) << e;
+  EXPECT_NE(e.find("minimum"), std::string::npos) << e;
+  e = error_of("data:\n  source: mocap\n");
+  EXPECT_NE(e.find("data.source"), std::string::npos) << e;
+  EXPECT_NE(e.find("humanml3d"), std::string::npos) << e;
+}
+
+TEST(Config, InvalidYamlNamesLine) {
+  std::string e = error_of("run:\n  name: [unclosed\n");
+  EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("line"), std::string::npos) << e;
+}
+
+TEST(Config, SetOverrides) {
+  Config c = parse_config("run:\n  seed: 3\n", "t", {"run.seed=9", "data.synthetic.seed=11",
+                                                     "data.source=kit"});
+  EXPECT_EQ(c.run.seed, 9);
+  EXPECT_EQ(c.data.synthetic.seed, 11);
+  EXPECT_EQ(c.data.source, "kit");
+  EXPECT_NE(error_of("", {"run.sed=1"}).find("did you mean 'run.seed'"), std::string::npos);
+  EXPECT_NE(error_of("", {"noequals"}).find("--set"), std::string::npos);
+  EXPECT_NE(error_of("", {"run.seed.x=1"}).find("run.seed"), std::string::npos);
+}
+
+TEST(Config, DumpRoundTrips) {
+  Config c = parse_config("run:\n  seed: 5\n  name: x\ndata:\n  synthetic:\n    val_fraction: 0.2\n",
+                          "t");
+  std::string dumped = dump_config(c);
+  Config back = parse_config(dumped, "dump");
+  EXPECT_EQ(dump_config(back), dumped);
+  EXPECT_EQ(back.run.seed, 5);
+  EXPECT_DOUBLE_EQ(back.data.synthetic.val_fraction, 0.2);
+  EXPECT_NE(dumped.find("val_fraction: 0.2\n"), std::string::npos) << dumped;
+}
+
+TEST(Config, WorkDirPaths) {
+  Config c = parse_config("run:\n  work_dir: /tmp/w\n", "t");
+  EXPECT_EQ(c.in_work_dir("motions.h5"), "/tmp/w/motions.h5");
+  EXPECT_EQ(c.in_work_dir("/abs/file"), "/abs/file");
+}
+
+TEST(Config, Closest) {
+  EXPECT_EQ(config::closest("lerning_rate", {"learning_rate", "warmup"}), "learning_rate");
+  EXPECT_EQ(config::closest("zzzzzz", {"seed", "name"}), "");
+}
+
+// Every shipped config under configs/ loads strictly, and the embedded demo equals
+// configs/demo.yaml.
+TEST(Config, EveryShippedConfigLoads) {
+  namespace fs = std::filesystem;
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(test::source_dir() + "/configs")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_NO_THROW(load_config(entry.path().string()));
+    ++n;
+  }
+  EXPECT_GE(n, 1);
+  EXPECT_EQ(embedded_demo_config(), read_file(test::source_dir() + "/configs/demo.yaml"));
+  EXPECT_NO_THROW(load_config(""));
+}
+
+}  // namespace
+}  // namespace mg
