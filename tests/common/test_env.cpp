@@ -62,19 +62,24 @@ CommandResult run_command(const std::string& cmd) {
   return r;
 }
 
+std::string python_exe() {
+  const char* env = std::getenv("MOTIONGPT_PYTHON");
+  return env && *env ? env : "/usr/bin/python3";
+}
+
 CommandResult run_python(const std::string& code) {
   static std::atomic<int> counter{0};
   fs::path file = fs::temp_directory_path() /
                   ("mg-oracle-" + std::to_string(::getpid()) + "-" +
                    std::to_string(counter++) + ".py");
   { std::ofstream(file) << code; }
-  CommandResult r = run_command("python3 " + file.string());
+  CommandResult r = run_command(python_exe() + " " + file.string());
   fs::remove(file);
   return r;
 }
 
 bool python_has(const std::string& modules) {
-  return run_command("python3 -c 'import " + modules + "'").exit_code == 0;
+  return run_command(python_exe() + " -c 'import " + modules + "'").exit_code == 0;
 }
 
 }  // namespace mg::test

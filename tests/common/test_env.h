@@ -35,7 +35,11 @@ struct CommandResult {
 };
 // Runs `cmd` through /bin/sh with stderr merged into stdout.
 CommandResult run_command(const std::string& cmd);
-// Runs `python3 -c <code>` (code is passed through a temporary file) and returns it.
+// The oracle interpreter: Debian's /usr/bin/python3 (where python3-numpy, -h5py, -torch,
+// -scipy are installed), not whatever `python3` is first on PATH; MOTIONGPT_PYTHON
+// overrides.
+std::string python_exe();
+// Runs python_exe() on <code> (code is passed through a temporary file) and returns it.
 CommandResult run_python(const std::string& code);
 // True if python3 can import all the given modules (e.g. "numpy,h5py").
 bool python_has(const std::string& modules);
