@@ -11,7 +11,8 @@ packages=(
   libspdlog-dev libyaml-cpp-dev
   libsentencepiece-dev
   libgtest-dev
-  python3 python3-numpy python3-h5py python3-torch python3-scipy
+  zlib1g-dev
+  python3 python3-numpy python3-h5py python3-torch python3-scipy python3-pil
 )
 
 missing=()

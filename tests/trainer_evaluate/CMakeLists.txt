@@ -1,0 +1,1 @@
+mg_test(test_trainer_evaluate LABELS unit DEPS mg_trainer_evaluate)
