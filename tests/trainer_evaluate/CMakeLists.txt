@@ -1,1 +1,1 @@
-mg_test(test_trainer_evaluate LABELS unit DEPS mg_trainer_evaluate)
+mg_test(test_trainer_evaluate LABELS unit DEPS mg_trainer_evaluate mg_dataprep_npy)
