@@ -1,0 +1,1 @@
+mg_test(test_dataprep_synthetic LABELS unit DEPS mg_dataprep_synthetic)
