@@ -33,8 +33,12 @@ struct TensorView {
 class SafetensorsFile {
  public:
   // mmaps and validates `path`. Throws mg::Error (BadInput) on any problem.
+  // The mapping is read-only and private; views stay valid while this object lives
+  // (hold the shared_ptr). Truncating the file while it is mapped is not supported.
   static std::shared_ptr<SafetensorsFile> open(const std::string& path);
   ~SafetensorsFile();
+  SafetensorsFile(const SafetensorsFile&) = delete;
+  SafetensorsFile& operator=(const SafetensorsFile&) = delete;
 
   const std::string& path() const { return path_; }
   const std::vector<TensorView>& tensors() const { return tensors_; }
@@ -55,12 +59,21 @@ class SafetensorsFile {
 
 // Validates a header and computes the tensor table from raw bytes (used by open() and
 // by the fuzz target). `file_size` is the whole file's size.
+// Besides the checks listed at the top, the spans must tile the data buffer exactly
+// (sorted by offset: no gap, no overlap, nothing after the last tensor), as the
+// reference Rust reader demands; the JSON must be valid UTF-8.
 struct ParsedHeader {
   uint64_t header_len = 0;
-  std::vector<TensorView> tensors;   // data pointers relative to the data buffer start (as offsets)
+  // Sorted by name. data is nullptr here (no buffer yet): spans[i] is tensors[i]'s
+  // byte range, and tensors[i].nbytes == spans[i].second - spans[i].first.
+  std::vector<TensorView> tensors;
   std::vector<std::pair<uint64_t, uint64_t>> spans;  // [begin, end) within the buffer
   std::map<std::string, std::string> metadata;
+  // File offset of the data buffer: 8 + header_len.
+  uint64_t data_start() const { return 8 + header_len; }
 };
+// Upper bound on the JSON header (the reference reader's cap).
+constexpr uint64_t kMaxSafetensorsHeader = 100u * 1000u * 1000u;
 ParsedHeader parse_safetensors_header(const uint8_t* bytes, size_t file_size,
                                       const std::string& source);
 
@@ -89,8 +102,13 @@ class WeightSet {
   static WeightSet open_dir(const std::string& dir);
   const TensorView* find(const std::string& name) const;
   const TensorView& get(const std::string& name) const;
-  std::vector<std::string> names() const;
-  uint64_t total_bytes() const;
+  std::vector<std::string> names() const;   // sorted
+  uint64_t total_bytes() const;             // sum of every tensor's nbytes
+  const std::string& dir() const { return dir_; }
+  // The opened files (one, or one per shard), to reach their metadata().
+  const std::vector<std::shared_ptr<SafetensorsFile>>& files() const { return files_; }
+  // Path of the file that holds `view` (one of this set's views), "" if none.
+  std::string file_of(const TensorView& view) const;
 
  private:
   std::string dir_;

@@ -13,8 +13,12 @@
 
 namespace mg {
 
+// One writer per root (rank 0 in training); not thread-safe. A checkpoint
+// saved twice for the same step replaces the earlier one (atomically where the
+// filesystem supports renameat2(RENAME_EXCHANGE), else by rename-aside).
 class CheckpointStore {
  public:
+  // keep_last <= 0 keeps every checkpoint.
   CheckpointStore(std::string root, int keep_last);
 
   // `write_files(dir)` creates the checkpoint's files inside `dir` (plain writes; the
@@ -31,11 +35,17 @@ class CheckpointStore {
   std::vector<std::string> list() const;
   // Step number from a directory name "step-000100" (-1 if not one).
   static int64_t step_of(const std::string& dir);
+  // Directory name of a step: "step-000100" (at least 6 digits).
+  static std::string dir_name(int64_t step);
+  // Name of the manifest inside every checkpoint directory.
+  static constexpr const char* kManifest = "MANIFEST.json";
 
   const std::string& root() const { return root_; }
 
  private:
-  void prune() const;
+  // Deletes leftover .partial/.stale directories and all but the newest keep_last
+  // checkpoints; `just_saved` (known valid) is never deleted.
+  void prune(const std::string& just_saved) const;
   std::string root_;
   int keep_last_;
 };

@@ -8,6 +8,16 @@
 
 namespace mg {
 
+// 6.1 recover_root_rot_pos: the root yaw q[t] = (cos a[t], 0, sin a[t], 0) with a the
+// running sum of dim 0 (a[0] = 0), and the root position p[t] integrated from dims 1-2
+// (un-rotated with q[t]*), p[t].y = dim 3. Float32 arithmetic; the running sums
+// accumulate in double like torch.cumsum on CPU.
+struct RecoveredRoot {
+  std::vector<float> quat;   // (rows, 4) q[t], (w, x, y, z)
+  std::vector<float> pos;    // (rows, 3) p[t]
+};
+RecoveredRoot recover_root(const float* features, int64_t rows, int dim);
+
 // (rows, D) features -> (rows, J, 3) joints from the ric group (float32 arithmetic as
 // upstream). J is derived from D = 12J - 1.
 std::vector<float> recover_from_ric(const float* features, int64_t rows, int dim);

@@ -17,6 +17,17 @@ struct NpyArray {
   int64_t size() const;       // product of shape
 };
 
+// The parsed header of an .npy file (checked as read_npy checks it).
+struct NpyHeader {
+  int major = 0, minor = 0;     // format version: 1.0, 2.0 or 3.0
+  std::string dtype;            // "<f4", "<f8", "<i8", "<i4", "<i2"
+  bool fortran_order = false;   // always false once accepted
+  std::vector<int64_t> shape;
+  int64_t data_offset = 0;      // byte offset of the first element
+  int64_t item_size = 0;        // bytes per element
+};
+NpyHeader read_npy_header(const std::string& path);
+
 NpyArray read_npy(const std::string& path);
 // Float32 view: converts <f8 to float32 (lossless for HumanML3D files, check C-01).
 std::vector<float> read_npy_f32(const std::string& path, std::vector<int64_t>* shape = nullptr);

@@ -1,0 +1,116 @@
+// .npy read (format 1.0/2.0/3.0, little-endian C order) and atomic write (format 1.0).
+#include "dataprep/npy/npy.h"
+
+#include <cstring>
+#include <fstream>
+
+#include "dataprep/core/atomic_file.h"
+#include "dataprep/core/error.h"
+#include "dataprep/npy/npy_header.h"
+
+namespace mg {
+namespace {
+
+static_assert(sizeof(float) == 4 && sizeof(double) == 8, "IEEE float sizes expected");
+
+bool host_is_little_endian() {
+  const uint16_t one = 1;
+  unsigned char b;
+  std::memcpy(&b, &one, 1);
+  return b == 1;
+}
+
+struct Loaded {
+  NpyHeader header;
+  std::string bytes;   // the whole file
+};
+
+Loaded load(const std::string& path) {
+  if (!host_is_little_endian())
+    throw internal_error("the .npy reader assumes a little-endian host");
+  Loaded l;
+  l.bytes = read_file(path);
+  l.header = npy_detail::parse_header(l.bytes, int64_t(l.bytes.size()), path);
+  return l;
+}
+
+int64_t element_count(const std::vector<int64_t>& shape) {
+  int64_t n = 1;
+  for (int64_t d : shape) n *= d;
+  return n;
+}
+
+// Converts every element of the data block to T.
+template <class T>
+void convert(const Loaded& l, T* out) {
+  const char* src = l.bytes.data() + l.header.data_offset;
+  const int64_t n = element_count(l.header.shape);
+  const std::string& dt = l.header.dtype;
+  auto each = [&](auto proto) {
+    using S = decltype(proto);
+    for (int64_t i = 0; i < n; ++i) {
+      S v;
+      std::memcpy(&v, src + i * int64_t(sizeof(S)), sizeof(S));
+      out[i] = static_cast<T>(v);
+    }
+  };
+  if (dt == "<f4") each(float{});
+  else if (dt == "<f8") each(double{});
+  else if (dt == "<i8") each(int64_t{});
+  else if (dt == "<i4") each(int32_t{});
+  else if (dt == "<i2") each(int16_t{});
+  else throw internal_error("npy: dtype " + dt + " passed the header check");
+}
+
+void write_npy(const std::string& path, const std::string& dtype, const void* data,
+               size_t item_size, const std::vector<int64_t>& shape) {
+  if (!host_is_little_endian())
+    throw internal_error("the .npy writer assumes a little-endian host");
+  for (int64_t d : shape)
+    if (d < 0) throw internal_error("write_npy: negative dimension for " + path);
+  const std::string header = npy_detail::format_header(dtype, shape);
+  const size_t bytes = size_t(element_count(shape)) * item_size;
+  write_atomically(path, [&](const std::string& tmp) {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f.write(header.data(), std::streamsize(header.size()));
+    if (bytes) f.write(static_cast<const char*>(data), std::streamsize(bytes));
+    f.close();
+    if (!f) throw bad_input("cannot write " + tmp).file(path).hint("disk full or not writable?");
+  });
+}
+
+}  // namespace
+
+int64_t NpyArray::size() const { return element_count(shape); }
+
+NpyHeader read_npy_header(const std::string& path) { return load(path).header; }
+
+NpyArray read_npy(const std::string& path) {
+  Loaded l = load(path);
+  NpyArray a;
+  a.shape = l.header.shape;
+  a.dtype = l.header.dtype;
+  a.data.resize(size_t(element_count(a.shape)));
+  convert(l, a.data.data());
+  return a;
+}
+
+std::vector<float> read_npy_f32(const std::string& path, std::vector<int64_t>* shape) {
+  Loaded l = load(path);
+  std::vector<float> out(size_t(element_count(l.header.shape)));
+  convert(l, out.data());
+  if (shape) *shape = l.header.shape;
+  return out;
+}
+
+void write_npy_f32(const std::string& path, const float* data, const std::vector<int64_t>& shape) {
+  write_npy(path, "<f4", data, 4, shape);
+}
+void write_npy_f64(const std::string& path, const double* data, const std::vector<int64_t>& shape) {
+  write_npy(path, "<f8", data, 8, shape);
+}
+void write_npy_i64(const std::string& path, const int64_t* data, const std::vector<int64_t>& shape) {
+  write_npy(path, "<i8", data, 8, shape);
+}
+
+}  // namespace mg

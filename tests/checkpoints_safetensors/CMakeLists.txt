@@ -1,0 +1,1 @@
+mg_test(test_checkpoints_safetensors LABELS unit DEPS mg_checkpoints_safetensors)

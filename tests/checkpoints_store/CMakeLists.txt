@@ -1,0 +1,1 @@
+mg_test(test_checkpoints_store LABELS unit DEPS mg_checkpoints_store)

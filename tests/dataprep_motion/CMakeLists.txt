@@ -1,0 +1,1 @@
+mg_test(test_dataprep_motion LABELS unit DEPS mg_dataprep_motion mg_dataprep_npy)
