@@ -9,6 +9,23 @@
 //   /<split>/task        (N) uint8      0 t2m, 1 init, 2 last, 3 key, 4 inbetween
 //   /<split>/motion      (N) int32      index into codes.h5 /ids
 //   /<split>/caption     (N) int32      index into motions.h5 /captions
+//
+// Meaning (MOTIONGPT_REFERENCE.md 3.1-3.4; builder in dataprep/instruct/):
+//   - tokens of example i are tokens[offsets[i] : offsets[i+1]] =
+//     [bos_id] + encode(prompt + answer) + [eos_id]; the answer is the caption's codes
+//     as comma-separated decimals. No example is longer than max_seq_len (longer ones
+//     are dropped and counted in <stem>.stats.json, never cut).
+//   - prompt_len = len([BOS] + encode(prompt)): tokens[offsets[i] : offsets[i]+prompt_len]
+//     is exactly what generation feeds the model. Mask those to train on answer + EOS
+//     only (paper Eq. 4); the reference trains on everything. Should the tokenizer
+//     merge a token across the prompt/answer boundary (not with LLaMA's), prompt_len is
+//     the common prefix and the stats count it.
+//   - Groups: the splits listed in instruct.splits, by default train and val. A test
+//     group (opt-in) holds evaluation prompts; the reference never trains on test.
+//   - Within a group: code sequences in codes.h5 /splits order, then captions, then
+//     tasks in TaskKind order. Every random choice derives from `seed`.
+//   - Readers check format, version, shapes, BOS/EOS framing, prompt_len and vocabulary
+//     range, and throw mg::Error naming the file and dataset.
 #include <cstdint>
 #include <map>
 #include <string>

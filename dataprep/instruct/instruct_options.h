@@ -1,11 +1,46 @@
 #pragma once
-// `instruct: — instruction datasets (issue 4)
+// `instruct:` — codes.h5 + captions -> tokenized instruction data (instructions.h5).
+// Defaults reproduce the reference (MOTIONGPT_REFERENCE.md section 3) except where the
+// reference has a defect: caption time spans are honoured (spans: honour).
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace mg {
 
 struct InstructOptions {
+  // Inputs and output, relative to run.work_dir.
+  std::string codes = "codes.h5";              // written by `tokenize`
+  std::string motions;                         // captions; empty = data.output
+  std::string tokenizer = "tokenizer.model";   // the base model's SentencePiece model
+  std::string output = "instructions.h5";      // stats go to <stem>.stats.json beside it
+
+  // The demo has no LLaMA tokenizer to ship: when set, a small BPE model is trained on
+  // the train captions and code strings and written to `tokenizer` before building.
+  bool train_tokenizer = false;
+  int tokenizer_vocab_size = 512;
+
+  // Tasks in the file: t2m, init, last, key (the paper's four) and inbetween (ours,
+  // initial + last codes, off unless listed).
+  std::vector<std::string> tasks = {"t2m", "init", "last", "key"};
+  // Groups written. test is for evaluation prompts only (the reference never trains on
+  // it); codes.h5 must hold every listed split, and none may come out empty.
+  std::vector<std::string> splits = {"train", "val"};
+
+  std::string captions = "one";   // one (reference: one random caption per motion,
+                                  // shared by its tasks) | one_per_task | all
+  std::string spans = "honour";   // honour: a caption of a sub-span gets that span's
+                                  // codes | ignore: the reference's whole-clip pairing
+  int min_span_codes = 10;        // a span caption with fewer codes is not used
+                                  // (10 codes = HumanML3D's 40-frame minimum)
+
+  int init_codes = 1;             // N first codes for init (and inbetween)
+  int last_codes = 1;             // N last codes for last (and inbetween)
+  int key_min = 3;                // key: K uniform in [key_min, key_max] codes,
+  int key_max = 5;                //      without replacement, in temporal order
+
+  int max_seq_len = 512;          // longer examples are dropped and counted, never cut
+  int64_t seed = -1;              // -1 = run.seed
 };
 
 }  // namespace mg

@@ -1,0 +1,28 @@
+#pragma once
+// The motion-token condition of each task (MOTIONGPT_REFERENCE.md 3.1, 3.4):
+//   t2m        none
+//   init       the first N codes (N = init_codes, 1 in the reference)
+//   last       the last N codes (N = last_codes)
+//   key        K codes, K uniform in [key_min, key_max], positions drawn uniformly
+//              without replacement from 0..L-1 and kept in temporal order
+//   inbetween  the first init_codes and the last last_codes codes
+// A sequence shorter than the request gives all it has (K and N are capped at L).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "dataprep/h5/instructions_file.h"
+#include "dataprep/instruct/example_rng.h"
+#include "dataprep/instruct/instruct_options.h"
+
+namespace mg {
+
+// Sorted positions of the key codes of a sequence of `length` codes (length > 0).
+std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max, ExampleRng& rng);
+
+// The condition codes of `task` for codes[0..length), length > 0. Only key draws from
+// `rng`.
+std::vector<int16_t> choose_condition(TaskKind task, const int16_t* codes, size_t length,
+                                      const InstructOptions& options, ExampleRng& rng);
+
+}  // namespace mg

@@ -1,0 +1,59 @@
+#include "dataprep/instruct/prompt_template.h"
+
+#include "dataprep/core/error.h"
+
+namespace mg {
+
+const std::string& task_instruction(TaskKind task) {
+  static const std::string base =
+      "Generate a sequence of motion tokens matching the following human motion description";
+  static const std::string t2m = base + ".";
+  static const std::string init = base + " given the initial token.";
+  static const std::string last = base + " given the last token.";
+  static const std::string key = base + " given several key tokens.";
+  static const std::string inbetween = base + " given the initial and last tokens.";
+  switch (task) {
+    case TaskKind::T2M: return t2m;
+    case TaskKind::Init: return init;
+    case TaskKind::Last: return last;
+    case TaskKind::Key: return key;
+    case TaskKind::Inbetween: return inbetween;
+  }
+  throw internal_error("task_instruction: unknown task " + std::to_string(int(task)));
+}
+
+std::string format_codes(const int16_t* codes, size_t count) {
+  std::string s;
+  s.reserve(count * 4);
+  for (size_t i = 0; i < count; ++i) {
+    if (i) s += ',';
+    s += std::to_string(codes[i]);
+  }
+  return s;
+}
+
+std::string task_input(TaskKind task, const std::string& caption,
+                       const std::vector<int16_t>& condition) {
+  if (task == TaskKind::T2M) return caption;
+  return caption + "<Motion Token>" + format_codes(condition) + "</Motion Token>";
+}
+
+std::string render_prompt(const std::string& instruction, const std::string& input) {
+  if (input.empty())
+    return "Below is an instruction that describes a task. Write a response that "
+           "appropriately completes the request.\n\n### Instruction:\n" +
+           instruction + "\n\n### Response:";
+  return "Below is an instruction that describes a task, paired with an input that provides "
+         "further context. Write a response that appropriately completes the request.\n\n"
+         "### Instruction:\n" +
+         instruction + "\n\n### Input:\n" + input + "\n\n### Response:";
+}
+
+RenderedExample render_example(TaskKind task, const std::string& caption,
+                               const std::vector<int16_t>& condition,
+                               const int16_t* codes, size_t count) {
+  return {render_prompt(task_instruction(task), task_input(task, caption, condition)),
+          format_codes(codes, count)};
+}
+
+}  // namespace mg

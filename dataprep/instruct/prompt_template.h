@@ -1,0 +1,43 @@
+#pragma once
+// The text of an instruction example, exactly as the reference writes it
+// (MOTIONGPT_REFERENCE.md 3.1-3.2, 3.4): per-task instruction sentences, the input
+// "{caption}<Motion Token>{codes}</Motion Token>", the Alpaca template, and the answer
+// (codes as comma-separated decimals). Changing any byte here changes what the model
+// learns: bump kTemplateVersion.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dataprep/h5/instructions_file.h"
+
+namespace mg {
+
+inline constexpr int kTemplateVersion = 1;
+
+// The instruction sentence of a task.
+const std::string& task_instruction(TaskKind task);
+
+// "315,91,406": decimal numbers joined by ',' without spaces.
+std::string format_codes(const int16_t* codes, size_t count);
+inline std::string format_codes(const std::vector<int16_t>& codes) {
+  return format_codes(codes.data(), codes.size());
+}
+
+// The input field: the caption alone for t2m, otherwise the caption directly followed
+// by "<Motion Token>" + the condition codes + "</Motion Token>".
+std::string task_input(TaskKind task, const std::string& caption,
+                       const std::vector<int16_t>& condition);
+
+// The Alpaca prompt, ending in "### Response:" with nothing after it. An empty input
+// selects the template without the "### Input:" block (generation without --input).
+std::string render_prompt(const std::string& instruction, const std::string& input);
+
+// Prompt and answer of one example; the training text is prompt + answer.
+struct RenderedExample {
+  std::string prompt, answer;
+};
+RenderedExample render_example(TaskKind task, const std::string& caption,
+                               const std::vector<int16_t>& condition,
+                               const int16_t* codes, size_t count);
+
+}  // namespace mg

@@ -1,0 +1,1 @@
+mg_test(test_dataprep_instruct LABELS unit DEPS mg_dataprep_instruct)

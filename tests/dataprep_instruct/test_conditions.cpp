@@ -1,0 +1,85 @@
+// Conditions (spec 3.1, 3.4): first/last N codes, key = K uniform in [3,5] positions
+// without replacement in temporal order, in-between = first + last; seeded draws.
+#include <map>
+#include <set>
+
+#include "dataprep/instruct/conditions.h"
+#include "tests/common/test_env.h"
+
+namespace mg {
+namespace {
+
+const std::vector<int16_t> kCodes = {10, 11, 12, 13, 14, 15, 16, 17, 18, 19};
+
+std::vector<int16_t> cond(TaskKind t, const InstructOptions& o, uint64_t seed = 1,
+                          size_t length = kCodes.size()) {
+  ExampleRng rng(seed, {7});
+  return choose_condition(t, kCodes.data(), length, o, rng);
+}
+
+TEST(Conditions, ReferenceDefaults) {
+  InstructOptions o;
+  EXPECT_TRUE(cond(TaskKind::T2M, o).empty());
+  EXPECT_EQ(cond(TaskKind::Init, o), std::vector<int16_t>{10});
+  EXPECT_EQ(cond(TaskKind::Last, o), std::vector<int16_t>{19});
+  EXPECT_EQ(cond(TaskKind::Inbetween, o), (std::vector<int16_t>{10, 19}));
+}
+
+TEST(Conditions, FirstAndLastN) {
+  InstructOptions o;
+  o.init_codes = 3;
+  o.last_codes = 2;
+  EXPECT_EQ(cond(TaskKind::Init, o), (std::vector<int16_t>{10, 11, 12}));
+  EXPECT_EQ(cond(TaskKind::Last, o), (std::vector<int16_t>{18, 19}));
+  EXPECT_EQ(cond(TaskKind::Inbetween, o), (std::vector<int16_t>{10, 11, 12, 18, 19}));
+  // Capped at the sequence length.
+  EXPECT_EQ(cond(TaskKind::Init, o, 1, 2), (std::vector<int16_t>{10, 11}));
+}
+
+TEST(Conditions, KeyPositionsAreUniformSortedAndDistinct) {
+  std::map<size_t, int> sizes;
+  std::vector<int> hits(10, 0);
+  for (uint64_t seed = 0; seed < 3000; ++seed) {
+    ExampleRng rng(seed, {1});
+    std::vector<size_t> p = sample_key_positions(10, 3, 5, rng);
+    ++sizes[p.size()];
+    for (size_t i = 1; i < p.size(); ++i) ASSERT_LT(p[i - 1], p[i]);
+    for (size_t i : p) ++hits[i];
+  }
+  ASSERT_EQ(sizes.size(), 3u);  // K takes exactly 3, 4, 5
+  for (auto [k, n] : sizes) {
+    EXPECT_GE(k, 3u);
+    EXPECT_LE(k, 5u);
+    EXPECT_NEAR(n, 1000, 120) << "K=" << k;
+  }
+  // Each position appears with probability E[K]/L = 0.4: 1200 of 3000, endpoints included.
+  for (int h : hits) EXPECT_NEAR(h, 1200, 150);
+}
+
+TEST(Conditions, KeyCodesFollowPositionsAndSeed) {
+  InstructOptions o;
+  std::vector<int16_t> a = cond(TaskKind::Key, o, 42), b = cond(TaskKind::Key, o, 42);
+  EXPECT_EQ(a, b);
+  for (size_t i = 1; i < a.size(); ++i) EXPECT_LT(a[i - 1], a[i]);  // kCodes is increasing
+  std::set<std::vector<int16_t>> distinct;
+  for (uint64_t s = 0; s < 20; ++s) distinct.insert(cond(TaskKind::Key, o, s));
+  EXPECT_GT(distinct.size(), 10u);
+  // Fewer codes than K: all of them.
+  EXPECT_EQ(cond(TaskKind::Key, o, 3, 2), (std::vector<int16_t>{10, 11}));
+}
+
+TEST(ExampleRng, BelowIsInRangeAndKeyed) {
+  ExampleRng a(5, {1, 2}), b(5, {1, 2}), c(5, {2, 1}), d(6, {1, 2});
+  uint64_t x = a.next();
+  EXPECT_EQ(x, b.next());
+  EXPECT_NE(x, c.next());
+  EXPECT_NE(x, d.next());
+  for (int i = 0; i < 1000; ++i) {
+    EXPECT_LT(a.below(7), 7u);
+    int64_t v = a.between(3, 5);
+    EXPECT_TRUE(v >= 3 && v <= 5);
+  }
+}
+
+}  // namespace
+}  // namespace mg

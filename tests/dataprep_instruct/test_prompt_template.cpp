@@ -1,0 +1,96 @@
+// The rendered text of every task, byte for byte against literal text written from
+// MOTIONGPT_REFERENCE.md 3.1 (instructions, input format), 3.2 (Alpaca template, no
+// trailing space or newline after "### Response:", answer appended directly) and 3.4.
+#include "dataprep/instruct/prompt_template.h"
+#include "tests/common/test_env.h"
+
+namespace mg {
+namespace {
+
+const std::string kHead =
+    "Below is an instruction that describes a task, paired with an input that provides further "
+    "context. Write a response that appropriately completes the request.\n"
+    "\n"
+    "### Instruction:\n";
+
+const std::vector<int16_t> kCodes = {315, 91, 406, 0, 511, 7};
+
+std::string text_of(TaskKind task, const std::vector<int16_t>& condition) {
+  RenderedExample r = render_example(task, "a person walks forward.", condition, kCodes.data(), kCodes.size());
+  return r.prompt + r.answer;
+}
+
+TEST(PromptTemplate, TextToMotion) {
+  EXPECT_EQ(text_of(TaskKind::T2M, {}),
+            kHead +
+                "Generate a sequence of motion tokens matching the following human motion description.\n"
+                "\n"
+                "### Input:\n"
+                "a person walks forward.\n"
+                "\n"
+                "### Response:315,91,406,0,511,7");
+}
+
+TEST(PromptTemplate, InitialToken) {
+  EXPECT_EQ(text_of(TaskKind::Init, {315}),
+            kHead +
+                "Generate a sequence of motion tokens matching the following human motion description given the initial token.\n"
+                "\n"
+                "### Input:\n"
+                "a person walks forward.<Motion Token>315</Motion Token>\n"
+                "\n"
+                "### Response:315,91,406,0,511,7");
+}
+
+TEST(PromptTemplate, LastToken) {
+  EXPECT_EQ(text_of(TaskKind::Last, {7}),
+            kHead +
+                "Generate a sequence of motion tokens matching the following human motion description given the last token.\n"
+                "\n"
+                "### Input:\n"
+                "a person walks forward.<Motion Token>7</Motion Token>\n"
+                "\n"
+                "### Response:315,91,406,0,511,7");
+}
+
+TEST(PromptTemplate, KeyTokens) {
+  EXPECT_EQ(text_of(TaskKind::Key, {315, 91, 406}),
+            kHead +
+                "Generate a sequence of motion tokens matching the following human motion description given several key tokens.\n"
+                "\n"
+                "### Input:\n"
+                "a person walks forward.<Motion Token>315,91,406</Motion Token>\n"
+                "\n"
+                "### Response:315,91,406,0,511,7");
+}
+
+TEST(PromptTemplate, Inbetween) {
+  EXPECT_EQ(text_of(TaskKind::Inbetween, {315, 7}),
+            kHead +
+                "Generate a sequence of motion tokens matching the following human motion description given the initial and last tokens.\n"
+                "\n"
+                "### Input:\n"
+                "a person walks forward.<Motion Token>315,7</Motion Token>\n"
+                "\n"
+                "### Response:315,91,406,0,511,7");
+}
+
+TEST(PromptTemplate, NoInputTemplate) {
+  EXPECT_EQ(render_prompt(task_instruction(TaskKind::T2M), ""),
+            "Below is an instruction that describes a task. Write a response that appropriately "
+            "completes the request.\n"
+            "\n"
+            "### Instruction:\n"
+            "Generate a sequence of motion tokens matching the following human motion description.\n"
+            "\n"
+            "### Response:");
+}
+
+TEST(PromptTemplate, CodesAreCommaSeparatedDecimals) {
+  EXPECT_EQ(format_codes(std::vector<int16_t>{}), "");
+  EXPECT_EQ(format_codes(std::vector<int16_t>{5}), "5");
+  EXPECT_EQ(format_codes(std::vector<int16_t>{10, 0, 511, 100}), "10,0,511,100");
+}
+
+}  // namespace
+}  // namespace mg

@@ -1,0 +1,1 @@
+mg_test(test_dataprep_tokenizer LABELS unit DEPS mg_dataprep_tokenizer)
