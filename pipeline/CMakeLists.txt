@@ -19,7 +19,8 @@ const std::string& embedded_demo_config() {
 
 add_library(mg_pipeline STATIC ${config_srcs} ${stage_srcs} ${CMAKE_CURRENT_BINARY_DIR}/embedded_demo.cpp)
 target_include_directories(mg_pipeline PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(mg_pipeline PUBLIC yaml-cpp spdlog::spdlog mg_dataprep_core mg_dataprep_prepare
+target_link_libraries(mg_pipeline PUBLIC yaml-cpp spdlog::spdlog mg_dataprep_core mg_dataprep_prepare mg_trainer_vqvae mg_dataprep_instruct mg_trainer_finetune mg_trainer_llama
+                      mg_trainer_base_lm mg_trainer_generate mg_trainer_evaluate
                       PRIVATE mg_warnings)
 
 add_executable(motiongpt ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cpp

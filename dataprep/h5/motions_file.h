@@ -2,7 +2,8 @@
 // motions.h5 (written by `prepare`, read by vqvae-train, tokenize, instruct, evaluate).
 // Layout, version 1 (DESIGN.md section 3; spec page docs in README "File formats"):
 //   attrs  format="motiongpt.motions", version=1, dataset, fps, joints, feature_dim,
-//          stats ("dataset"|"meta"), inputs_sha256 (JSON object path -> sha256), config
+//          stats ("dataset"|"meta"|"file": which statistics /mean,/std hold),
+//          inputs_sha256 (JSON object path -> sha256), config
 //   /ids                 (N) vlen utf-8; mirrored ids keep the `M` prefix
 //   /features            (sumR, D) float32, chunked
 //   /offsets             (N+1) int64; clip i is rows [offsets[i], offsets[i+1])
@@ -48,5 +49,19 @@ void write_motions(const std::string& path, const MotionsFile& m);
 // Reads and validates (format, version, shapes, offsets monotone, indices in range);
 // throws mg::Error (BadInput) naming the file and the dataset on any problem.
 MotionsFile read_motions(const std::string& path);
+
+// One clip, read without loading the other clips' features (for `export`, generation
+// and evaluation tools). Header attributes are checked as read_motions does.
+struct MotionClip {
+  std::string id;
+  std::string dataset;
+  double fps = 20;
+  int joints = 22;
+  int feature_dim = 263;
+  int64_t rows = 0;
+  std::vector<float> features;  // (rows, feature_dim)
+};
+// Throws mg::Error (BadInput) naming the file and the id when it is not in /ids.
+MotionClip read_motion_clip(const std::string& path, const std::string& id);
 
 }  // namespace mg

@@ -21,6 +21,10 @@ struct PrepareOptions {
   std::string root;                  // dataset folder (humanml3d / kit layouts)
   std::string input = "joints";      // joints (raw positions, extracted here) | features
   bool mirror = false;               // make `M` ids from joints when the files lack them
+  std::string annotations;           // kit: TMR annotations JSON instead of texts/ (optional)
+  std::string target_file;           // .npy target frame (>= J, 3) for retargeting; empty =
+                                     // HumanML3D's 000021 frame 0 (kit joints need one)
+  int threads = 2;                   // extraction threads (0 = all hardware threads)
   int min_len = 0;                   // minimum feature rows (0 = dataset default: 40 / 24)
   int max_len = 200;                 // clips must have fewer rows than this
   std::string stats = "dataset";     // dataset (Mean/Std of HumanML3D) | meta (evaluator /25)

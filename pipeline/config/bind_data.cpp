@@ -7,6 +7,9 @@ void bind(Binder& b, PrepareOptions& o) {
   b.field("root", o.root);
   b.field("input", o.input).one_of({"joints", "features"});
   b.field("mirror", o.mirror);
+  b.field("annotations", o.annotations);
+  b.field("target_file", o.target_file);
+  b.field("threads", o.threads).min(0).max(256);
   b.field("min_len", o.min_len).min(0);
   b.field("max_len", o.max_len).min(2);
   b.field("stats", o.stats).one_of({"dataset", "meta"});

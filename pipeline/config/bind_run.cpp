@@ -18,6 +18,7 @@ void bind(Binder& b, Config& c) {
   b.section("tokenize", [&](Binder& s) { bind(s, c.tokenize); });
   b.section("instruct", [&](Binder& s) { bind(s, c.instruct); });
   b.section("model", [&](Binder& s) { bind(s, c.model); });
+  b.section("base_lm", [&](Binder& s) { bind(s, c.base_lm); });
   b.section("lora", [&](Binder& s) { bind(s, c.lora); });
   b.section("finetune", [&](Binder& s) { bind(s, c.finetune); });
   b.section("generate", [&](Binder& s) { bind(s, c.generate); });

@@ -11,6 +11,7 @@ void bind(Binder& b, VqvaeOptions& o);
 void bind(Binder& b, TokenizeOptions& o);
 void bind(Binder& b, InstructOptions& o);
 void bind(Binder& b, ModelOptions& o);
+void bind(Binder& b, BaseLmOptions& o);
 void bind(Binder& b, LoraOptions& o);
 void bind(Binder& b, FinetuneOptions& o);
 void bind(Binder& b, GenerateOptions& o);

@@ -8,6 +8,7 @@
 #include "dataprep/instruct/instruct_options.h"
 #include "dataprep/prepare/prepare_options.h"
 #include "pipeline/config/run_options.h"
+#include "trainer/base_lm/base_lm_options.h"
 #include "trainer/evaluate/evaluate_options.h"
 #include "trainer/finetune/finetune_options.h"
 #include "trainer/generate/generate_options.h"
@@ -25,6 +26,7 @@ struct Config {
   TokenizeOptions tokenize;
   InstructOptions instruct;
   ModelOptions model;
+  BaseLmOptions base_lm;
   LoraOptions lora;
   FinetuneOptions finetune;
   GenerateOptions generate;

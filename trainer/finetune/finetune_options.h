@@ -1,11 +1,52 @@
 #pragma once
-// `finetune: — data-parallel LoRA fine-tuning (issue 6)
+// `finetune:` — data-parallel LoRA fine-tuning (issue 6). Defaults are the paper's
+// (MOTIONGPT_REFERENCE.md section 5): lr 3e-3, 100 warm-up steps then constant, global
+// batch 256 = micro-batch 4 x accumulation, AdamW with weight decay 0.01. The LoRA
+// hyper-parameters (r 64, alpha 16, dropout 0.05) live in the `lora:` section.
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace mg {
 
 struct FinetuneOptions {
+  // Inputs and outputs (relative paths are under run.work_dir).
+  std::string instructions = "instructions.h5";  // written by `instruct`
+  std::string output = "finetune";               // run dir: metrics.csv, checkpoints/, adapter/
+  std::string train_split = "train";
+  std::string val_split = "val";
+
+  // Launch: `pipeline run` (or a plain `motiongpt finetune`) with ranks > 1 re-executes
+  // itself under `<mpirun> -np ranks`; under an MPI launcher the world size is the
+  // launcher's and this field is ignored.
+  int ranks = 1;
+  std::string mpirun = "mpirun";
+
+  // Data.
+  int64_t steps = 585;             // optimizer steps (reference: 585 x 256 = 150k samples)
+  int global_batch = 256;          // examples per optimizer step, over all ranks
+  int micro_batch = 4;             // examples per forward/backward on one rank
+  int max_seq_len = 512;           // longer sequences are truncated (reference block_size)
+  bool group_by_length = false;    // sort each step's examples by length: less padding
+  std::string loss_on = "response";  // response (paper Eq. 4: answer + EOS) | all (reference code)
+
+  // Optimizer and schedule.
+  double lr = 3e-3;
+  double min_lr = 0.0;             // floor of the cosine schedule
+  std::string schedule = "constant";  // constant | cosine (after warm-up)
+  int64_t warmup_steps = 100;      // lr = lr * (step + 1) / warmup for the first steps
+  double weight_decay = 0.01;
+  double beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
+  double grad_clip = 1.0;          // max global L2 norm of the gradient; 0 = off
+
+  // Validation, logging, checkpoints.
+  int64_t val_every = 100;         // steps between validations; 0 = never
+  int64_t val_examples = 400;      // first N examples of the val split (0 = all)
+  int64_t log_every = 10;          // steps between progress lines
+  int64_t checkpoint_every = 100;  // steps between checkpoints (one is always written at the end)
+  int keep_last = 3;               // checkpoints kept
+  std::string resume = "auto";     // auto (newest valid checkpoint, if any) | never | <dir>
+  bool allow_resume_mismatch = false;  // resume even if world size / config differ
 };
 
 }  // namespace mg

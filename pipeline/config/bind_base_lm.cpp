@@ -1,0 +1,17 @@
+#include "pipeline/config/bindings.h"
+
+namespace mg::config {
+
+void bind(Binder& b, BaseLmOptions& o) {
+  b.field("create", o.create);
+  b.field("tokenizer", o.tokenizer);
+  b.field("hidden_size", o.hidden_size).min(int64_t(8)).max(int64_t(16384));
+  b.field("intermediate_size", o.intermediate_size).min(int64_t(8));
+  b.field("layers", o.layers).min(int64_t(1)).max(int64_t(256));
+  b.field("heads", o.heads).min(int64_t(1));
+  b.field("kv_heads", o.kv_heads).min(int64_t(1));
+  b.field("max_positions", o.max_positions).min(int64_t(16));
+  b.field("seed", o.seed).min(int64_t(0));
+}
+
+}  // namespace mg::config

@@ -1,0 +1,42 @@
+#include "pipeline/stages/stage_list.h"
+#include "trainer/base_lm/base_lm.h"
+
+namespace mg {
+namespace {
+std::string tokenizer_source(const Config& c) {
+  return c.in_work_dir(c.base_lm.tokenizer.empty() ? c.instruct.tokenizer : c.base_lm.tokenizer);
+}
+}  // namespace
+
+Stage make_base_lm_stage() {
+  Stage s;
+  s.name = "base-lm";
+  s.summary = "demo only: a small random LLaMA (HF layout) around the trained tokenizer";
+  s.usage =
+      "With base_lm.create: writes config.json, model.safetensors and tokenizer.model into\n"
+      "model.dir. No weights ship with the project and nothing is downloaded; with a real\n"
+      "LLaMA, leave base_lm.create off and point model.dir at it.";
+  s.in_pipeline = true;
+  s.sections = {"base_lm", "model"};
+  s.inputs = [](const Config& c) {
+    return c.base_lm.create ? std::vector<std::string>{tokenizer_source(c)} : std::vector<std::string>{};
+  };
+  s.outputs = [](const Config& c) {
+    return c.base_lm.create ? std::vector<std::string>{c.in_work_dir(c.model.dir) + "/model.safetensors"}
+                            : std::vector<std::string>{};
+  };
+  s.run = [](const Config& c, const StageArgs&) {
+    if (!c.base_lm.create) {
+      spdlog::info("base-lm: base_lm.create is off; using the model in {}", c.in_work_dir(c.model.dir));
+      return 0;
+    }
+    const uint64_t seed = uint64_t(c.base_lm.seed > 0 ? c.base_lm.seed : c.run.seed);
+    BaseLmReport r = create_base_lm(c.in_work_dir(c.model.dir), tokenizer_source(c), c.base_lm, seed);
+    spdlog::info("base-lm: random LLaMA with {} parameters, vocab {} in {}", r.parameters, r.vocab_size,
+                 c.in_work_dir(c.model.dir));
+    return 0;
+  };
+  return s;
+}
+
+}  // namespace mg

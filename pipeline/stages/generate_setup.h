@@ -1,0 +1,24 @@
+#pragma once
+// Config -> GenerateJob / EvaluateJob: where the model, adapter, VQ-VAE and statistics
+// of a run live (shared by the generate and evaluate stages).
+#include <string>
+#include <vector>
+
+#include "pipeline/config/config.h"
+#include "trainer/generate/generate.h"
+
+namespace mg {
+
+// Base model = model.dir, adapter = generate.adapter or <finetune.output>/adapter,
+// VQ-VAE = generate.vqvae or vqvae.weights, statistics and skeleton from motions.h5.
+GenerateJob make_generate_job(const Config& c);
+// The files a generation reads (for the stage stamp).
+std::vector<std::string> generate_inputs(const Config& c);
+// Pipeline mode: for each generate.tasks entry, samples_per_task prompts from the first
+// motions of generate.split (their caption; conditions drawn from their codes as
+// `instruct` draws them).
+std::vector<PromptSpec> split_prompts(const Config& c, const GenerateJob& job);
+// <output>/index.json: one entry per sample (name, task, text, parsed, frames, dir).
+void write_generate_index(const Config& c, const std::vector<SampleResult>& results);
+
+}  // namespace mg

@@ -1,0 +1,45 @@
+#include "trainer/vqvae/vqvae_trainer.h"
+#include "pipeline/stages/stage_list.h"
+
+namespace mg {
+
+Stage make_vqvae_train_stage() {
+  Stage s;
+  s.name = "vqvae-train";
+  s.summary = "train the motion VQ-VAE on motions.h5 -> vqvae/vqvae.safetensors";
+  s.usage =
+      "Trains the T2M-GPT motion VQ-VAE (sizes in vqvae.model) on random windows of the\n"
+      "train split of data.output, normalized with its /mean and /std. Writes\n"
+      "<work_dir>/<vqvae.dir>/{metrics.csv, checkpoints/step-N/, LATEST} and the final\n"
+      "weights with the reference names at vqvae.weights. Validation (val split) reports\n"
+      "feature reconstruction error, MPJPE in metres, codebook usage and perplexity.\n"
+      "vqvae.train.vel_loss: velocity (default; SmoothL1 of frame differences) or\n"
+      "ric_positions (the reference's term over the root-relative positions slice).";
+  s.in_pipeline = true;
+  s.sections = {"vqvae"};
+  s.flags = {{"resume", "auto (newest valid checkpoint, if any), none (start over), or a checkpoint dir",
+              true, "auto"},
+             {"stop-after", "stop after this step without exporting, as if killed (0 = off)", true, "0"}};
+  s.inputs = [](const Config& c) { return std::vector<std::string>{c.in_work_dir(c.data.output)}; };
+  s.outputs = [](const Config& c) { return std::vector<std::string>{c.in_work_dir(c.vqvae.weights)}; };
+  s.run = [](const Config& c, const StageArgs& a) {
+    VqvaeTrainJob job;
+    job.motions_path = c.in_work_dir(c.data.output);
+    job.dir = c.in_work_dir(c.vqvae.dir);
+    job.weights_path = c.in_work_dir(c.vqvae.weights);
+    job.opts = c.vqvae;
+    job.seed = uint64_t(c.run.seed);
+    job.device = c.run.device;
+    job.threads = c.run.threads;
+    job.resume = a.get("resume");
+    job.stop_after = a.get_int("stop-after");
+    job.config_yaml = dump_config(c);
+    VqvaeTrainResult r = train_vqvae(job);
+    spdlog::info("vqvae-train: steps {}..{}, last loss {:.4f}, val MPJPE {:.4f} m, codebook usage {:.1f}%",
+                 r.first_step, r.last_step, r.last_loss, r.val.mpjpe_m, 100 * r.val.usage);
+    return 0;
+  };
+  return s;
+}
+
+}  // namespace mg

@@ -1,0 +1,1 @@
+mg_test(test_dataprep_h5 LABELS unit DEPS mg_dataprep_h5)

@@ -1,0 +1,1 @@
+mg_test(test_dataprep_layout LABELS unit DEPS mg_dataprep_layout)

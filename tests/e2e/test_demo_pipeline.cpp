@@ -1,0 +1,71 @@
+// `motiongpt pipeline run configs/demo.yaml` end to end (shortened with --set so CI
+// stays fast): every stage's output opens in its own ecosystem's tools (h5py, numpy,
+// Pillow), the renders are valid images, a second run skips every stage, and the
+// pose-conditioned tasks reconstruct their condition better than text-only prompts.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "dataprep/core/atomic_file.h"
+#include "dataprep/core/json.h"
+#include "tests/common/test_env.h"
+
+namespace mg {
+namespace {
+
+std::string demo_command(const std::string& work) {
+  return test::motiongpt_bin() + " pipeline run " + test::source_dir() + "/configs/demo.yaml" +
+         " --set run.work_dir=" + work +
+         // CI-sized: fewer VQ-VAE and LoRA steps than the README demo.
+         " --set vqvae.train.steps=600 --set vqvae.train.milestones=[500]"
+         " --set vqvae.train.val_every=300 --set vqvae.train.checkpoint_every=300"
+         " --set finetune.steps=300 --set evaluate.max_items=16";
+}
+
+TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
+  MG_REQUIRE_PYTHON("numpy,h5py,PIL");
+  test::TempDir dir;
+  const std::string work = dir / "demo";
+  auto first = test::run_command(demo_command(work));
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+
+  // Every stage's output opens with the tools of its format.
+  auto check = test::run_python(
+      "import glob, json, h5py, numpy as np\nfrom PIL import Image\nw = '" + work + "'\n"
+      "m = h5py.File(w + '/motions.h5', 'r')\n"
+      "assert m.attrs['format'] == 'motiongpt.motions' and m['features'].shape[1] == 263\n"
+      "assert m['offsets'].shape[0] == m['ids'].shape[0] + 1\n"
+      "c = h5py.File(w + '/codes.h5', 'r')\nassert c['offsets'].shape[0] == c['ids'].shape[0] + 1\n"
+      "i = h5py.File(w + '/instructions.h5', 'r')\nassert set(i['train']['task'][:]) == {0, 1, 2, 3}\n"
+      "samples = sorted(glob.glob(w + '/generate/*/sample.json'))\nassert len(samples) == 4, samples\n"
+      "for s in samples:\n"
+      "    d = s[:-len('sample.json')]\n    info = json.load(open(s))\n"
+      "    assert info['parsed'], info\n"
+      "    j = np.load(d + 'joints.npy'); f = np.load(d + 'features.npy'); k = np.load(d + 'codes.npy')\n"
+      "    assert j.shape == (4 * len(k), 22, 3) and f.shape == (4 * len(k), 263), (j.shape, f.shape)\n"
+      "    g = Image.open(d + 'motion.gif'); assert g.n_frames == len(j)\n"
+      "    Image.open(d + 'strip.png').load()\n"
+      "    assert open(d + 'motion.bvh').read().startswith('HIERARCHY')\n"
+      "r = json.load(open(w + '/evaluate/report.json'))\n"
+      "print(json.dumps(r['pose_consistency']))\n");
+  ASSERT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_TRUE(std::filesystem::exists(work + "/evaluate/report.md"));
+
+  // Pose conditions must help on the conditioned window (Table 5's direction).
+  Json report = Json::parse(read_file(work + "/evaluate/report.json"), "report.json");
+  for (const Json& t : report.at("pose_consistency").as_array()) {
+    const double cond = t.at("recon").at("mean").as_double();
+    const double text = t.at("recon_text_only").at("mean").as_double();
+    RecordProperty(t.at("task").as_string() + "_recon", std::to_string(cond) + " vs " + std::to_string(text));
+    EXPECT_LT(cond, text) << t.at("task").as_string() << ": condition " << cond << " vs text-only " << text;
+  }
+
+  // Nothing changed: every stage is skipped.
+  auto second = test::run_command(demo_command(work));
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_NE(second.output.find("everything is up to date"), std::string::npos) << second.output;
+  EXPECT_EQ(second.output.find(": running"), std::string::npos) << second.output;
+}
+
+}  // namespace
+}  // namespace mg

@@ -1,0 +1,68 @@
+// parse_code_answer / parse_code_list: the strict rule (exactly "c1,...,cn", no leading
+// zeros, every code < codebook) and the reference's lenient fallback (every digit run up
+// to the first out-of-range value), on answers written by hand.
+#include <gtest/gtest.h>
+
+#include "dataprep/core/error.h"
+#include "trainer/generate/answer_parser.h"
+
+namespace mg {
+namespace {
+
+using Codes = std::vector<int64_t>;
+
+TEST(AnswerParser, StrictAcceptsPlainListsAndSurroundingSpace) {
+  auto a = parse_code_answer("12,5,299", 300);
+  EXPECT_TRUE(a.strict_ok);
+  EXPECT_EQ(a.error, "");
+  EXPECT_EQ(a.codes, (Codes{12, 5, 299}));
+  auto b = parse_code_answer("  0 \n", 300);  // what a decoded "▁0" + newline looks like
+  EXPECT_TRUE(b.strict_ok);
+  EXPECT_EQ(b.codes, (Codes{0}));
+}
+
+TEST(AnswerParser, StrictRejectsWithAReasonAndLenientRecovers) {
+  struct Case {
+    const char* answer;
+    const char* reason;  // substring of the error
+    Codes lenient;
+  };
+  const Case cases[] = {
+      {"12, 5,7", "unexpected character ' '", {12, 5, 7}},
+      {"Output: a sequence", "unexpected character 'O'", {}},
+      {"Output: 3,4", "unexpected character 'O'", {3, 4}},
+      {"3,4,", "trailing comma", {3, 4}},
+      {"3,04", "leading zero", {3, 4}},
+      {"00", "leading zero", {0}},
+      {"3,300,5", "code 300 >= codebook size 300", {3}},   // lenient stops at the bad value
+      {"", "empty answer", {}},
+      {"   ", "empty answer", {}},
+      {",3", "unexpected character ','", {3}},
+      {"3,,4", "unexpected character ','", {3, 4}},
+      {"12345678", "number too long", {}},                 // 12345678 >= 300: lenient stops
+  };
+  for (const Case& c : cases) {
+    auto r = parse_code_answer(c.answer, 300);
+    EXPECT_FALSE(r.strict_ok) << c.answer;
+    EXPECT_NE(r.error.find(c.reason), std::string::npos) << c.answer << " -> " << r.error;
+    EXPECT_EQ(r.codes, c.lenient) << c.answer;
+  }
+}
+
+TEST(AnswerParser, CodeListForConditionsIsStrictAndNamesTheField) {
+  EXPECT_EQ(parse_code_list("12,40,299", 300, "--codes"), (Codes{12, 40, 299}));
+  EXPECT_EQ(parse_code_list(" 7 ", 300, "--codes"), (Codes{7}));
+  for (const char* bad : {"12,300", "1,,2", "a,b", "", "5,", "012"}) {
+    try {
+      parse_code_list(bad, 300, "--codes");
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::BadInput) << bad;
+      EXPECT_EQ(e.field_name(), "--codes") << bad;
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mg

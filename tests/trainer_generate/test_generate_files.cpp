@@ -1,0 +1,120 @@
+// run_generate end to end on a tiny world with the trained BPE tokenizer: the files of
+// every sample open in numpy / PIL with the shapes and dtypes generate.h promises,
+// agree with each other and with sample.json, and motion.bvh reads back with the
+// project's BVH reader (same frames, same root trajectory).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "dataprep/bvh/bvh_reader.h"
+#include "dataprep/npy/npy.h"
+#include "tests/common/test_env.h"
+#include "tests/trainer_generate/generate_test_util.h"
+#include "trainer/generate/sample_writer.h"
+
+namespace mg {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<PromptSpec> three_prompts() {
+  PromptSpec t2m{"walk", "a person walks forward.", TaskKind::T2M, {}};
+  PromptSpec init{"init", "someone jumps.", TaskKind::Init, {17, 250}};
+  PromptSpec key{"key", "a man waves.", TaskKind::Key, {3, 99, 180}};
+  return {t2m, init, key};
+}
+
+TEST(GenerateFiles, EverySampleOpensAndAgrees) {
+  MG_REQUIRE_FIXTURES();
+  MG_REQUIRE_PYTHON("numpy,PIL");
+  test::TempDir tmp("gen-files");
+  test::TinyWorld w = test::make_tiny_world(tmp.path(), test::train_small_bpe(tmp.path()), 16, 5);
+  GenerateJob job = test::tiny_job(w);
+  job.opts.max_new_tokens = 40;
+  job.opts.max_codes = 6;
+  auto results = run_generate(job, three_prompts());
+  ASSERT_EQ(results.size(), 3u);
+  for (const SampleResult& r : results) {
+    SCOPED_TRACE(r.prompt.name);
+    ASSERT_EQ(r.dir, job.output_dir + "/" + r.prompt.name);
+    ASSERT_FALSE(r.codes.empty());
+    const int64_t frames = 4 * int64_t(r.codes.size());
+    ASSERT_EQ(int64_t(r.features.size()), frames * 263);
+    ASSERT_EQ(int64_t(r.joints.size()), frames * 22 * 3);
+    // The BVH reads back: same frame count at 20 fps, root trajectory to the file's 6 decimals.
+    RawClip clip = read_bvh_clip(r.dir + "/motion.bvh");
+    ASSERT_EQ(clip.frames, frames);
+    ASSERT_EQ(clip.joints, 22);
+    for (int64_t t = 0; t < frames; ++t)
+      for (int a = 0; a < 3; ++a)
+        ASSERT_NEAR(clip.positions[size_t(t * 66 + a)], r.joints[size_t(t * 66 + a)], 2e-6) << "frame " << t;
+    // Highlighted frames: the condition's windows (init: the first ones; key: where a key code is).
+    std::vector<int64_t> expect;
+    for (size_t wi = 0; wi < r.codes.size(); ++wi) {
+      bool hit = false;
+      if (r.prompt.task == TaskKind::Init) hit = wi < r.prompt.condition.size();
+      if (r.prompt.task == TaskKind::Key)
+        for (int64_t c : r.prompt.condition) hit |= r.codes[wi] == c;
+      for (int64_t u = 0; hit && u < 4; ++u) expect.push_back(int64_t(wi) * 4 + u);
+    }
+    EXPECT_EQ(condition_frames(r, 4), expect);
+  }
+  // numpy, PIL and json read every file; the checks are in the script.
+  std::string script =
+      "import json, numpy as np\n"
+      "from PIL import Image\n"
+      "root = '" + job.output_dir + "'\n"
+      "for name in ['walk', 'init', 'key']:\n"
+      "    d = root + '/' + name\n"
+      "    s = json.load(open(d + '/sample.json'))\n"
+      "    c = np.load(d + '/codes.npy'); f = np.load(d + '/features.npy'); j = np.load(d + '/joints.npy')\n"
+      "    L = c.shape[0]\n"
+      "    assert c.dtype == np.int64 and c.ndim == 1 and L > 0, (name, c.dtype, c.shape)\n"
+      "    assert f.dtype == np.float32 and f.shape == (4 * L, 263), (name, f.dtype, f.shape)\n"
+      "    assert j.dtype == np.float32 and j.shape == (4 * L, 22, 3), (name, j.dtype, j.shape)\n"
+      "    assert np.isfinite(f).all() and np.isfinite(j).all(), name\n"
+      "    assert s['name'] == name and s['codes'] == c.tolist() and s['frames'] == 4 * L, (name, s)\n"
+      "    assert ((c >= 0) & (c < 300)).all(), name\n"
+      "    g = Image.open(d + '/motion.gif')\n"
+      "    assert g.format == 'GIF' and g.n_frames == 4 * L and g.size == (96, 96), (name, g.format, g.n_frames, g.size)\n"
+      "    g.seek(g.n_frames - 1); g.load()\n"
+      "    p = Image.open(d + '/strip.png'); p.load()\n"
+      "    assert p.format == 'PNG' and p.size[0] > p.size[1] > 0, (name, p.size)\n"
+      "    print(name, s['task'], L, s['parsed'], s['condition'], s['condition_frames'][:4])\n"
+      "print('ok')\n";
+  test::CommandResult py = test::run_python(script);
+  EXPECT_EQ(py.exit_code, 0) << py.output;
+  EXPECT_NE(py.output.find("ok"), std::string::npos) << py.output;
+  // The codes file also reads back with the project's reader, equal to the result.
+  NpyArray codes = read_npy(results[1].dir + "/codes.npy");
+  ASSERT_EQ(codes.dtype, "<i8");
+  ASSERT_EQ(codes.data.size(), results[1].codes.size());
+  for (size_t i = 0; i < codes.data.size(); ++i) EXPECT_EQ(int64_t(codes.data[i]), results[1].codes[i]);
+  // Nothing half-written is left beside the samples.
+  for (const auto& e : fs::recursive_directory_iterator(job.output_dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(GenerateFiles, SameSeedSameSamplesOtherSeedOthers) {
+  MG_REQUIRE_FIXTURES();
+  test::TempDir tmp("gen-seed");
+  test::TinyWorld w = test::make_tiny_world(tmp.path(), test::llama_tokenizer_path(), 16, 8);
+  GenerateJob job = test::tiny_job(w);
+  job.opts.max_new_tokens = 12;
+  job.opts.batch_size = 4;
+  auto prompts = test::mixed_prompts(10);
+  auto a = run_generate(job, prompts, false);
+  job.opts.batch_size = 3;  // other batch boundaries: same answers (one seed per prompt)
+  auto b = run_generate(job, prompts, false);
+  job.seed = 8;
+  auto c = run_generate(job, prompts, false);
+  int64_t differ = 0;
+  for (size_t i = 0; i < prompts.size(); ++i) {
+    EXPECT_EQ(a[i].answer, b[i].answer) << i;
+    differ += a[i].answer != c[i].answer;
+  }
+  EXPECT_GT(differ, 0);
+}
+
+}  // namespace
+}  // namespace mg

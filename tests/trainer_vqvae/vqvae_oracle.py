@@ -1,0 +1,118 @@
+# Independent PyTorch model of the motion VQ-VAE, written from
+# shared/spec/MOTIONGPT_REFERENCE.md section 2 (T2M-GPT design), used as the oracle of
+# the import test and as the baseline of bench/vqvae. Module names follow the reference
+# state dict (section 2.6) so `state_dict()` keys are the checkpoint names.
+import json
+import struct
+
+import numpy as np
+import torch
+import torch.nn as nn
+
+
+class ResConv1DBlock(nn.Module):
+    # y = x + conv2(relu(conv1(relu(x)))), conv1 k3 dilated, conv2 k1 (spec 2.1)
+    def __init__(self, width, dilation):
+        super().__init__()
+        self.conv1 = nn.Conv1d(width, width, 3, 1, dilation, dilation)
+        self.conv2 = nn.Conv1d(width, width, 1, 1, 0)
+
+    def forward(self, x):
+        return x + self.conv2(torch.relu(self.conv1(torch.relu(x))))
+
+
+class Resnet1D(nn.Module):
+    def __init__(self, width, depth, growth):
+        super().__init__()
+        dil = [growth ** i for i in range(depth)][::-1]  # reversed: index 0 has 9
+        self.model = nn.Sequential(*[ResConv1DBlock(width, d) for d in dil])
+
+    def forward(self, x):
+        return self.model(x)
+
+
+class Encoder(nn.Module):
+    def __init__(self, dim, code_dim, width, depth, down_t, growth):
+        super().__init__()
+        layers = [nn.Conv1d(dim, width, 3, 1, 1), nn.ReLU()]
+        for _ in range(down_t):
+            layers.append(nn.Sequential(nn.Conv1d(width, width, 4, 2, 1),
+                                        Resnet1D(width, depth, growth)))
+        layers.append(nn.Conv1d(width, code_dim, 3, 1, 1))
+        self.model = nn.Sequential(*layers)
+
+    def forward(self, x):
+        return self.model(x)
+
+
+class Decoder(nn.Module):
+    def __init__(self, dim, code_dim, width, depth, down_t, growth):
+        super().__init__()
+        layers = [nn.Conv1d(code_dim, width, 3, 1, 1), nn.ReLU()]
+        for _ in range(down_t):
+            layers.append(nn.Sequential(Resnet1D(width, depth, growth),
+                                        nn.Upsample(scale_factor=2, mode='nearest'),
+                                        nn.Conv1d(width, width, 3, 1, 1)))
+        layers += [nn.Conv1d(width, width, 3, 1, 1), nn.ReLU(), nn.Conv1d(width, dim, 3, 1, 1)]
+        self.model = nn.Sequential(*layers)
+
+    def forward(self, x):
+        return self.model(x)
+
+
+class Quantizer(nn.Module):
+    def __init__(self, nb_code, code_dim):
+        super().__init__()
+        self.register_buffer('codebook', torch.zeros(nb_code, code_dim))
+
+    def codes(self, x):  # x (M, D) -> (M,) nearest code, lowest index on ties
+        d = (x * x).sum(1, keepdim=True) - 2 * x @ self.codebook.t() + \
+            (self.codebook * self.codebook).sum(1)[None]
+        return d.argmin(1)
+
+
+class VQVAE(nn.Module):
+    def __init__(self, dim=263, nb_code=512, code_dim=512, width=512, depth=3, down_t=2,
+                 growth=3):
+        super().__init__()
+        self.encoder = Encoder(dim, code_dim, width, depth, down_t, growth)
+        self.decoder = Decoder(dim, code_dim, width, depth, down_t, growth)
+        self.quantizer = Quantizer(nb_code, code_dim)
+
+    def encode(self, x):  # x (N, T, dim) normalized -> (N, T/4) codes
+        z = self.encoder(x.permute(0, 2, 1))              # (N, D, T/4)
+        n, d, t = z.shape
+        flat = z.permute(0, 2, 1).reshape(-1, d)          # sample-major, time-minor
+        return self.quantizer.codes(flat).view(n, t)
+
+    def decode(self, codes):  # (N, L) -> (N, 4L, dim)
+        z = self.quantizer.codebook[codes]                # (N, L, D)
+        return self.decoder(z.permute(0, 2, 1)).permute(0, 2, 1)
+
+
+def save_safetensors(path, tensors):
+    """Writes a safetensors file by hand (8-byte LE header length, JSON, raw data)."""
+    header, blobs, offset = {}, [], 0
+    for name, t in tensors.items():
+        data = t.detach().contiguous().numpy().astype('<f4').tobytes()
+        header[name] = {'dtype': 'F32', 'shape': list(t.shape),
+                        'data_offsets': [offset, offset + len(data)]}
+        blobs.append(data)
+        offset += len(data)
+    text = json.dumps(header).encode()
+    text += b' ' * ((8 - len(text) % 8) % 8)
+    with open(path, 'wb') as f:
+        f.write(struct.pack('<Q', len(text)))
+        f.write(text)
+        for b in blobs:
+            f.write(b)
+
+
+def reference_state(model):
+    return {'vqvae.' + k: v for k, v in model.state_dict().items()}
+
+
+def normalized_clip(clip_path, mean_path, std_path):
+    """Spec 8: z = (x - mean) / std computed in double, stored as float32."""
+    x = np.load(clip_path).astype(np.float64)
+    return ((x - np.load(mean_path)) / np.load(std_path)).astype(np.float32)

@@ -1,0 +1,41 @@
+#include "trainer/base_lm/base_lm.h"
+
+#include "dataprep/core/atomic_file.h"
+#include "dataprep/core/error.h"
+#include "dataprep/tokenizer/tokenizer.h"
+#include "trainer/llama/llama_model.h"
+
+namespace mg {
+
+BaseLmReport create_base_lm(const std::string& dir, const std::string& tokenizer_path,
+                            const BaseLmOptions& o, uint64_t seed) {
+  Tokenizer tok(tokenizer_path);  // validates the file
+  if (o.hidden_size % o.heads != 0)
+    throw bad_input("hidden_size must be divisible by heads").field("base_lm.hidden_size");
+  if (o.heads % o.kv_heads != 0)
+    throw bad_input("heads must be divisible by kv_heads").field("base_lm.kv_heads");
+  LlamaConfig c;
+  c.hidden_size = o.hidden_size;
+  c.intermediate_size = o.intermediate_size;
+  c.num_hidden_layers = o.layers;
+  c.num_attention_heads = o.heads;
+  c.num_key_value_heads = o.kv_heads;
+  c.head_dim = o.hidden_size / o.heads;
+  c.vocab_size = tok.vocab_size();
+  c.max_position_embeddings = o.max_positions;
+  c.rms_norm_eps = 1e-5;
+  c.bos_token_id = tok.bos_id();
+  c.eos_token_id = tok.eos_id();
+  make_dirs(dir);
+  write_random_llama(dir, c, seed, DType::F32);
+  write_file_atomically(dir + "/tokenizer.model", read_file(tokenizer_path));
+  BaseLmReport r;
+  r.vocab_size = c.vocab_size;
+  r.parameters = 2 * c.vocab_size * c.hidden_size +
+                 c.num_hidden_layers * (c.hidden_size * c.head_dim * (2 * c.num_attention_heads + 2 * c.num_key_value_heads) +
+                                        3 * c.hidden_size * c.intermediate_size + 2 * c.hidden_size) +
+                 c.hidden_size;
+  return r;
+}
+
+}  // namespace mg

@@ -1,0 +1,316 @@
+#include "trainer/finetune/finetune.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <chrono>
+#include <optional>
+#include <thread>
+
+#include "checkpoints/store/checkpoint_store.h"
+#include "dataprep/core/atomic_file.h"
+#include "dataprep/core/error.h"
+#include "dataprep/core/sha256.h"
+#include "trainer/finetune/adamw.h"
+#include "trainer/finetune/checkpoint_io.h"
+#include "trainer/finetune/finetune_setup.h"
+#include "trainer/finetune/flat_lora.h"
+#include "trainer/finetune/metrics_log.h"
+#include "trainer/finetune/micro_batch.h"
+#include "trainer/finetune/sampler.h"
+#include "trainer/finetune/schedule.h"
+#include "trainer/finetune/stop_signal.h"
+#include "trainer/llama/llama_model.h"
+#include "trainer/llama/peft_adapter.h"
+
+namespace mg {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The values summed with the gradients in the step's single allreduce, after the n
+// gradient floats: exact integers in fp32 up to 2^24 tokens per step.
+enum Extra : size_t { kLossTokens = 0, kLossSum, kRealTokens, kStopVotes, kExtras };
+
+struct StepOutcome {
+  double loss = 0, grad_norm = 0, lr = 0, allreduce_s = 0;
+  int64_t real_tokens = 0;   // all ranks
+  bool stop = false;         // some rank got SIGTERM/SIGINT
+};
+
+std::vector<FlatParam> layout_of(const FlatLora& flat) {
+  std::vector<FlatParam> out;
+  for (const auto& s : flat.slots()) out.push_back({s.name, s.shape, s.offset, s.numel});
+  return out;
+}
+
+class Trainer {
+ public:
+  Trainer(const FinetuneJob& job, Communicator& comm, FinetuneInputs& in);
+  // Loads the checkpoint chosen by options.resume, if any (collective).
+  void resume();
+  FinetuneResult run();
+
+ private:
+  StepOutcome train_step(int64_t step);
+  void apply_update(int64_t step, StepOutcome& out);
+  std::optional<double> validate();
+  void log_progress(const StepOutcome& s, const std::optional<double>& val, int64_t first_step,
+                    Clock::time_point start) const;
+  void save();
+
+  const FinetuneJob& job_;
+  const FinetuneOptions& o_;
+  Communicator& comm_;
+  FinetuneInputs& in_;
+  LlamaModel& model_;
+  const InstructionSplit& train_;
+  FlatLora flat_;
+  std::vector<FlatParam> layout_;
+  EpochSampler sampler_;
+  AdamW adam_;
+  LrSchedule schedule_;
+  torch::Device device_;
+  LossOn loss_on_;
+  CheckpointStore store_;
+  std::vector<float> params_;  // (n) fp32 master copy of the LoRA parameters
+  std::vector<float> sync_;    // (n + kExtras) gradient sync buffer, allocated once
+  TrainerState state_;
+  bool resumed_ = false;
+  std::string last_checkpoint_;
+};
+
+std::vector<int64_t> split_lengths(const InstructionSplit& s) {
+  std::vector<int64_t> len(size_t(s.examples()));
+  for (int64_t i = 0; i < s.examples(); ++i) len[size_t(i)] = s.length(i);
+  return len;
+}
+
+SamplerOptions sampler_options(const FinetuneJob& job, const Communicator& comm) {
+  SamplerOptions s;
+  s.seed = uint64_t(job.seed);
+  s.global_batch = job.options.global_batch;
+  s.micro_batch = job.options.micro_batch;
+  s.world_size = comm.size();
+  s.rank = comm.rank();
+  s.group_by_length = job.options.group_by_length;
+  return s;
+}
+
+Trainer::Trainer(const FinetuneJob& job, Communicator& comm, FinetuneInputs& in)
+    : job_(job), o_(job.options), comm_(comm), in_(in), model_(*in.llama.model),
+      train_(in.data.splits.at(job.options.train_split)),
+      flat_(in.llama.model->lora_parameters()), layout_(layout_of(flat_)),
+      sampler_(split_lengths(train_), sampler_options(job, comm)),
+      adam_(flat_.size(), {o_.beta1, o_.beta2, o_.eps, o_.weight_decay}),
+      schedule_{o_.lr, o_.min_lr, o_.warmup_steps, o_.steps, o_.schedule == "cosine"},
+      device_(in.llama.model->device()), loss_on_(o_.loss_on == "all" ? LossOn::All : LossOn::Response),
+      store_(checkpoints_dir(job.output_dir), o_.keep_last),
+      params_(flat_.size()), sync_(flat_.size() + kExtras) {
+  flat_.read_params(params_.data());
+  state_.world_size = comm.size();
+  state_.global_batch = o_.global_batch;
+  state_.micro_batch = o_.micro_batch;
+  state_.seed = job.seed;
+  state_.config = job.fingerprint;
+  state_.config_sha256 = sha256_hex(job.fingerprint);
+}
+
+void Trainer::resume() {
+  std::optional<std::string> dir = choose_resume_checkpoint(job_, comm_);
+  if (!dir) return;
+  CheckpointContents c = read_checkpoint_files(*dir, layout_);
+  check_resume_compatible(c.state, job_, comm_.size(), *dir);
+  adam_.restore(c.adam_steps, c.exp_avg.data(), c.exp_avg_sq.data(), c.exp_avg.size());
+  params_ = std::move(c.params);
+  flat_.write_params(params_.data());
+  const TrainerState saved = c.state;
+  state_.step = saved.step;
+  state_.elapsed_s = saved.elapsed_s;
+  state_.tokens_seen = saved.tokens_seen;
+  resumed_ = true;
+  last_checkpoint_ = *dir;
+  spdlog::info("finetune: resumed from {} at step {} of {}", *dir, state_.step, o_.steps);
+}
+
+StepOutcome Trainer::train_step(int64_t step) {
+  // Dropout masks are a pure function of (seed, rank, step): resume replays them.
+  torch::manual_seed(step_seed(job_.seed, comm_.rank(), step));
+  model_.train(true);
+  double loss_sum = 0;
+  int64_t loss_tokens = 0, real_tokens = 0;
+  for (const auto& examples : sampler_.rank_micro_batches(step)) {
+    MicroBatch mb = make_micro_batch(train_, examples, o_.max_seq_len, loss_on_, device_);
+    real_tokens += mb.real_tokens;
+    if (mb.loss_tokens == 0) continue;
+    torch::Tensor loss = summed_token_loss(model_, mb);
+    loss.backward();
+    loss_sum += loss.item<double>();
+    loss_tokens += mb.loss_tokens;
+  }
+  const size_t n = flat_.size();
+  flat_.read_grads(sync_.data());
+  sync_[n + kLossTokens] = float(loss_tokens);
+  sync_[n + kLossSum] = float(loss_sum);
+  sync_[n + kRealTokens] = float(real_tokens);
+  sync_[n + kStopVotes] = stop_requested() ? 1.0f : 0.0f;
+  StepOutcome out;
+  const auto t0 = Clock::now();
+  comm_.allreduce_sum(sync_.data(), sync_.size());
+  out.allreduce_s = seconds_since(t0);
+  out.real_tokens = int64_t(sync_[n + kRealTokens]);
+  out.stop = sync_[n + kStopVotes] > 0.0f;
+  apply_update(step, out);
+  return out;
+}
+
+void Trainer::apply_update(int64_t step, StepOutcome& out) {
+  const size_t n = flat_.size();
+  const float tokens = sync_[n + kLossTokens];
+  if (!(tokens > 0.0f))
+    throw bad_input("optimizer step " + std::to_string(step) + " has no loss tokens")
+        .field("finetune.max_seq_len")
+        .hint("every response of the batch was cut off: raise finetune.max_seq_len");
+  out.loss = double(sync_[n + kLossSum]) / double(tokens);
+  // Mean over the global batch's loss tokens: W ranks x A micro-steps == 1 x W*A.
+  scale(sync_.data(), n, 1.0f / tokens);
+  out.grad_norm = l2_norm(sync_.data(), n);
+  if (o_.grad_clip > 0 && out.grad_norm > o_.grad_clip)
+    scale(sync_.data(), n, float(o_.grad_clip / (out.grad_norm + 1e-6)));
+  out.lr = schedule_.at(step);
+  adam_.step(params_.data(), sync_.data(), out.lr);
+  flat_.write_params(params_.data());
+  flat_.zero_grads();
+}
+
+std::optional<double> Trainer::validate() {
+  const InstructionSplit& val = in_.data.splits.at(o_.val_split);
+  const int64_t count = o_.val_examples > 0 ? std::min(o_.val_examples, val.examples()) : val.examples();
+  torch::NoGradGuard no_grad;
+  model_.eval();
+  double sums[2] = {0.0, 0.0};  // loss sum, loss tokens
+  std::vector<int64_t> examples;
+  for (int64_t i = comm_.rank(); i < count; i += comm_.size()) {
+    examples.push_back(i);
+    if (int64_t(examples.size()) < o_.micro_batch && i + comm_.size() < count) continue;
+    MicroBatch mb = make_micro_batch(val, examples, o_.max_seq_len, loss_on_, device_);
+    if (mb.loss_tokens > 0) sums[0] += summed_token_loss(model_, mb).item<double>();
+    sums[1] += double(mb.loss_tokens);
+    examples.clear();
+  }
+  comm_.allreduce_sum(sums, 2);
+  if (sums[1] == 0) return std::nullopt;
+  return sums[0] / sums[1];
+}
+
+void Trainer::log_progress(const StepOutcome& s, const std::optional<double>& val, int64_t first_step,
+                           Clock::time_point start) const {
+  const double session_s = seconds_since(start);
+  const double per_step = session_s / double(std::max<int64_t>(1, state_.step - first_step));
+  const double eta_s = per_step * double(o_.steps - state_.step);
+  spdlog::info("step {}/{} loss {:.4f}{} lr {:.3e} grad_norm {:.3f} | {:.0f} tokens/s | ETA {:.0f} min {:02.0f} s",
+               state_.step, o_.steps, s.loss, val ? fmt::format(" val_loss {:.4f}", *val) : "", s.lr,
+               s.grad_norm, double(state_.tokens_seen) / std::max(1e-9, state_.elapsed_s),
+               std::floor(eta_s / 60), std::fmod(eta_s, 60.0));
+}
+
+void Trainer::save() {
+  state_.epoch = sampler_.epoch_of_step(state_.step);
+  const auto t0 = Clock::now();
+  if (comm_.is_root())
+    last_checkpoint_ = store_.save(state_.step, [&](const std::string& dir) {
+      write_checkpoint_files(dir, layout_, params_.data(), adam_, state_);
+    });
+  comm_.barrier();  // no rank runs ahead of a checkpoint it might need
+  if (comm_.is_root()) spdlog::info("finetune: checkpoint {} ({:.2f} s)", last_checkpoint_, seconds_since(t0));
+}
+
+FinetuneResult Trainer::run() {
+  const bool root = comm_.is_root();
+  std::unique_ptr<MetricsLog> metrics;
+  if (root) {
+    metrics = std::make_unique<MetricsLog>(job_.output_dir + "/metrics.csv", resumed_ ? state_.step : -1);
+    spdlog::info("finetune: {} ranks x {} micro-batches of {} = global batch {}; {} LoRA parameters; "
+                 "loss on {}", comm_.size(), sampler_.accumulation_steps(), o_.micro_batch,
+                 o_.global_batch, flat_.size(), o_.loss_on);
+  }
+  FinetuneResult result;
+  const auto start = Clock::now();
+  const double elapsed_before = state_.elapsed_s;
+  const int64_t first_step = state_.step;
+  while (state_.step < o_.steps) {
+    const auto t0 = Clock::now();
+    StepOutcome s = train_step(state_.step);
+    ++state_.step;
+    state_.tokens_seen += s.real_tokens;
+    state_.elapsed_s = elapsed_before + seconds_since(start);
+    std::optional<double> val;
+    if (o_.val_every > 0 && state_.step % o_.val_every == 0) val = validate();
+    const double step_s = seconds_since(t0);
+    const bool at_end = state_.step == o_.steps;
+    if (root) {
+      metrics->append({state_.step, s.loss, s.lr, s.grad_norm, val, double(s.real_tokens) / step_s,
+                       state_.elapsed_s, step_s, s.allreduce_s});
+      if (state_.step % o_.log_every == 0 || at_end || val) log_progress(s, val, first_step, start);
+    }
+    if (at_end || s.stop || (o_.checkpoint_every > 0 && state_.step % o_.checkpoint_every == 0)) save();
+    if (s.stop && !at_end) {
+      if (root) spdlog::warn("finetune: stop requested (signal); checkpoint saved at step {}", state_.step);
+      result.stopped_by_signal = true;
+      break;
+    }
+  }
+  result.steps_done = state_.step;
+  result.last_checkpoint = last_checkpoint_;
+  return result;
+}
+
+int threads_per_rank(const FinetuneJob& job, const Communicator& comm) {
+  if (job.threads > 0) return job.threads;
+  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, cores / std::max(1, comm.local_size()));
+}
+
+}  // namespace
+
+FinetuneResult run_finetune(const FinetuneJob& job, Communicator& comm) {
+  install_stop_handlers();
+  torch::set_num_threads(threads_per_rank(job, comm));
+  FinetuneJob local = job;
+  if (job.device == "cuda") local.device = "cuda:" + std::to_string(comm.local_rank());
+  FinetuneInputs in;
+  run_agreed(comm, [&] { in = load_finetune_inputs(local, comm.size()); });
+  if (comm.is_root()) {
+    make_dirs(job.output_dir);
+    write_file_atomically(job.output_dir + "/config.yaml", job.config_yaml);
+  }
+  std::unique_ptr<Trainer> trainer;
+  run_agreed(comm, [&] {
+    trainer = std::make_unique<Trainer>(local, comm, in);
+    trainer->resume();
+  });
+  try {
+    FinetuneResult r = trainer->run();
+    if (!r.stopped_by_signal && comm.is_root()) {
+      r.adapter_dir = job.output_dir + "/adapter";
+      save_peft_adapter(r.adapter_dir, *in.llama.model, job.lora, job.model_dir);
+      spdlog::info("finetune: {} steps done; adapter (PEFT layout) in {}", r.steps_done, r.adapter_dir);
+    }
+    comm.barrier();
+    return r;
+  } catch (const std::exception& e) {
+    // Past setup, an error may have happened on this rank alone: with several ranks, end
+    // the whole job rather than leave the others waiting in a collective.
+    if (comm.size() > 1) {
+      const Error* err = dynamic_cast<const Error*>(&e);
+      spdlog::error("rank {}: {}{}", comm.rank(), err ? "" : "internal error: ", e.what());
+      comm.abort(err ? err->exit_code() : 1);
+    }
+    throw;
+  }
+}
+
+}  // namespace mg

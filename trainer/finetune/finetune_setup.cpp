@@ -1,0 +1,151 @@
+#include "trainer/finetune/finetune_setup.h"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "checkpoints/store/checkpoint_store.h"
+#include "dataprep/core/error.h"
+#include "dataprep/core/sha256.h"
+#include "trainer/finetune/sampler.h"
+#include "trainer/llama/llama_model.h"
+
+namespace mg {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void require_file(const std::string& path, const std::string& field, const std::string& hint) {
+  if (!fs::is_regular_file(path)) throw bad_input("file not found").file(path).field(field).hint(hint);
+}
+
+// The instructions must come from the base model's tokenizer: same file hash, and
+// every token id inside the model's vocabulary.
+void check_tokenizer(const FinetuneJob& job, const InstructionsFile& header, const LlamaConfig& c) {
+  const std::string sha = sha256_file(job.tokenizer_path);
+  if (header.tokenizer_sha256 != sha)
+    throw bad_input("made with a different tokenizer than the base model's (" +
+                    header.tokenizer_sha256.substr(0, 12) + " vs " + job.tokenizer_path + " " +
+                    sha.substr(0, 12) + ")")
+        .file(job.instructions_path).field("tokenizer_sha256")
+        .hint("re-run `motiongpt instruct` with instruct.tokenizer = the base model's tokenizer.model");
+  if (header.vocab_size > c.vocab_size)
+    throw bad_input("vocabulary of " + std::to_string(header.vocab_size) +
+                    " tokens is larger than the model's " + std::to_string(c.vocab_size))
+        .file(job.instructions_path).field("vocab_size");
+}
+
+const InstructionSplit& nonempty_split(const InstructionsFile& f, const std::string& name,
+                                       const std::string& path, const std::string& field) {
+  auto it = f.splits.find(name);
+  if (it == f.splits.end()) throw bad_input("has no split '" + name + "'").file(path).field(field);
+  if (it->second.examples() == 0)
+    throw bad_input("split '" + name + "' is empty").file(path).field(field)
+        .hint("check the instruct stage's inputs (codes.h5 splits)");
+  return it->second;
+}
+
+void check_token_ids(const InstructionSplit& s, int64_t vocab, const std::string& path,
+                     const std::string& split) {
+  for (size_t i = 0; i < s.tokens.size(); ++i)
+    if (s.tokens[i] < 0 || s.tokens[i] >= vocab)
+      throw bad_input("token id " + std::to_string(s.tokens[i]) + " outside the model's vocabulary")
+          .file(path).field(split + "/tokens").row(int64_t(i));
+}
+
+}  // namespace
+
+FinetuneInputs load_finetune_inputs(const FinetuneJob& job, int world_size) {
+  const FinetuneOptions& o = job.options;
+  FinetuneInputs in;
+  in.accumulation = accumulation_steps_for(o.global_batch, o.micro_batch, world_size);
+  require_file(job.model_dir + "/config.json", "model.dir", "point model.dir at a Hugging Face LLaMA folder");
+  require_file(job.tokenizer_path, "model.tokenizer", "the base model's tokenizer.model is needed to check the data");
+  require_file(job.instructions_path, "finetune.instructions", "run `motiongpt instruct` first");
+  const LlamaConfig config = read_llama_config(job.model_dir);
+  check_tokenizer(job, read_instructions_header(job.instructions_path), config);
+  in.data = read_instructions(job.instructions_path);
+  check_token_ids(nonempty_split(in.data, o.train_split, job.instructions_path, "finetune.train_split"),
+                  config.vocab_size, job.instructions_path, o.train_split);
+  if (o.val_every > 0)
+    check_token_ids(nonempty_split(in.data, o.val_split, job.instructions_path, "finetune.val_split"),
+                    config.vocab_size, job.instructions_path, o.val_split);
+  in.llama = load_llama(job.model_dir, job.model, &job.lora, job.device);
+  return in;
+}
+
+void run_agreed(Communicator& comm, const std::function<void()>& fn) {
+  int64_t code = 0;
+  std::optional<Error> mine;
+  try {
+    fn();
+  } catch (const Error& e) {
+    mine = e;
+    code = e.exit_code();
+  } catch (const std::exception& e) {
+    mine = internal_error(e.what());
+    code = 1;
+  }
+  comm.allreduce_max(&code, 1);
+  if (mine) throw *mine;
+  if (code == 2) throw bad_input("another rank rejected the input (see its message)");
+  if (code != 0) throw internal_error("another rank failed during setup (see its message)");
+}
+
+std::optional<std::string> choose_resume_checkpoint(const FinetuneJob& job, Communicator& comm) {
+  std::string chosen;
+  int64_t failed = 0;
+  std::string reason;
+  if (comm.is_root()) {
+    CheckpointStore store(checkpoints_dir(job.output_dir), job.options.keep_last);
+    const std::string& r = job.options.resume;
+    if (r == "auto") {
+      chosen = store.latest_valid().value_or("");
+    } else if (r == "never") {
+      if (!store.list().empty()) {
+        failed = 1;
+        reason = "the run directory already has checkpoints and finetune.resume is 'never'";
+      }
+    } else {
+      reason = CheckpointStore::verify(r);
+      failed = reason.empty() ? 0 : 1;
+      chosen = r;
+    }
+  }
+  broadcast_int64(comm, failed);
+  broadcast_string(comm, reason);
+  if (failed)
+    throw bad_input(reason).field("finetune.resume").file(job.options.resume == "never" ? job.output_dir : job.options.resume)
+        .hint("use --resume auto to continue, or a new finetune.output to start over");
+  broadcast_string(comm, chosen);
+  if (chosen.empty()) return std::nullopt;
+  return chosen;
+}
+
+void check_resume_compatible(const TrainerState& saved, const FinetuneJob& job, int world_size,
+                             const std::string& dir) {
+  const FinetuneOptions& o = job.options;
+  std::string problem;
+  if (saved.world_size != world_size)
+    problem = "it was made with " + std::to_string(saved.world_size) + " ranks, this job has " +
+              std::to_string(world_size) + " (dropout streams differ: not bit-exact)";
+  else if (saved.global_batch != o.global_batch || saved.micro_batch != o.micro_batch)
+    problem = "its global/micro batch " + std::to_string(saved.global_batch) + "/" +
+              std::to_string(saved.micro_batch) + " differ from the config's";
+  else if (saved.seed != job.seed)
+    problem = "its seed " + std::to_string(saved.seed) + " differs from run.seed " + std::to_string(job.seed);
+  else if (saved.config_sha256 != sha256_hex(job.fingerprint))
+    problem = "the config changed: " + first_difference(saved.config, job.fingerprint);
+  if (problem.empty()) return;
+  if (o.allow_resume_mismatch) {
+    spdlog::warn("resuming from {} although {} (allow_resume_mismatch)", dir, problem);
+    return;
+  }
+  throw bad_input("cannot resume: " + problem).file(dir).field("finetune.resume")
+      .hint("restore the original settings, start a new finetune.output, or pass --allow-resume-mismatch");
+}
+
+std::string checkpoints_dir(const std::string& output_dir) { return output_dir + "/checkpoints"; }
+
+}  // namespace mg

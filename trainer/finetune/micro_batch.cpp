@@ -1,0 +1,52 @@
+#include "trainer/finetune/micro_batch.h"
+
+#include <algorithm>
+
+#include "trainer/llama/llama_model.h"
+
+namespace mg {
+
+MicroBatch make_micro_batch(const InstructionSplit& split, const std::vector<int64_t>& examples,
+                            int64_t max_len, LossOn loss_on, const torch::Device& device) {
+  const int64_t B = int64_t(examples.size());
+  std::vector<int64_t> len(examples.size());
+  int64_t T = 1;
+  for (int64_t b = 0; b < B; ++b) {
+    len[size_t(b)] = std::min<int64_t>(split.length(examples[size_t(b)]), max_len);
+    T = std::max(T, len[size_t(b)]);
+  }
+  MicroBatch mb;
+  torch::Tensor tokens = torch::zeros({B, T}, torch::kInt64);
+  torch::Tensor targets = torch::full({B, T}, -1, torch::kInt64);
+  auto tok = tokens.accessor<int64_t, 2>();
+  auto tgt = targets.accessor<int64_t, 2>();
+  for (int64_t b = 0; b < B; ++b) {
+    const int64_t i = examples[size_t(b)], L = len[size_t(b)];
+    const int32_t* src = split.tokens.data() + split.offsets[size_t(i)];
+    // Token t is in the loss from `first` on; it is predicted at position t - 1.
+    const int64_t first = loss_on == LossOn::All ? 1 : std::max<int64_t>(1, split.prompt_len[size_t(i)]);
+    for (int64_t t = 0; t < L; ++t) tok[b][t] = src[t];
+    for (int64_t t = first; t < L; ++t) {
+      tgt[b][t - 1] = src[t];
+      ++mb.loss_tokens;
+    }
+    mb.real_tokens += L;
+  }
+  mb.tokens = tokens.to(device);
+  mb.targets = targets.to(device);
+  mb.lengths = torch::tensor(len, torch::kInt64).to(device);
+  return mb;
+}
+
+torch::Tensor summed_token_loss(LlamaModel& model, const MicroBatch& batch) {
+  torch::Tensor hidden = model.forward_hidden(batch.tokens, batch.lengths);  // (B,T,H)
+  const int64_t H = hidden.size(-1);
+  torch::Tensor flat_targets = batch.targets.reshape({-1});                 // (B*T)
+  torch::Tensor rows = flat_targets.ne(-1).nonzero().squeeze(1);            // (N)
+  torch::Tensor logits = model.lm_head(hidden.reshape({-1, H}).index_select(0, rows));  // (N,V)
+  return torch::nn::functional::cross_entropy(
+      logits.to(torch::kFloat32), flat_targets.index_select(0, rows),
+      torch::nn::functional::CrossEntropyFuncOptions().reduction(torch::kSum));
+}
+
+}  // namespace mg

@@ -1,0 +1,42 @@
+#pragma once
+// Micro-batches and the masked next-token loss (MOTIONGPT_REFERENCE.md 3.3, with the
+// reference's defects fixed: right padding, positions from 0 per row).
+// Shapes: B examples, T longest (truncated) length, H hidden, V vocab, N loss tokens.
+//   tokens  (B,T) int64  right-padded with 0; the model masks keys past `lengths`
+//   targets (B,T) int64  targets[b,t] = tokens[b,t+1] when that token is in the loss,
+//                        else -1 (prompt tokens with loss_on response, padding, and the
+//                        last column, which predicts nothing)
+// loss_on response: the response and EOS (token index >= prompt_len), paper Eq. 4.
+// loss_on all: every token after BOS (the reference code's mask_inputs=False).
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "dataprep/h5/instructions_file.h"
+
+namespace mg {
+
+class LlamaModel;
+
+enum class LossOn { Response, All };
+
+struct MicroBatch {
+  torch::Tensor tokens;      // (B,T) int64
+  torch::Tensor lengths;     // (B) int64
+  torch::Tensor targets;     // (B,T) int64, -1 = not in the loss
+  int64_t loss_tokens = 0;   // targets != -1
+  int64_t real_tokens = 0;   // sum of lengths (throughput counts these)
+};
+
+// Builds the micro-batch of `examples` (indices into `split`), each truncated to
+// max_len tokens, on `device`.
+MicroBatch make_micro_batch(const InstructionSplit& split, const std::vector<int64_t>& examples,
+                            int64_t max_len, LossOn loss_on, const torch::Device& device);
+
+// Sum (not mean) of the cross-entropy over the loss tokens, float32 scalar: the caller
+// divides by the global token count after the gradient sync. The LM head runs only on
+// the N rows that are in the loss: (N,H) -> (N,V).
+torch::Tensor summed_token_loss(LlamaModel& model, const MicroBatch& batch);
+
+}  // namespace mg

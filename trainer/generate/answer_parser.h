@@ -1,0 +1,25 @@
+#pragma once
+// Reading motion codes out of a model's answer. Strict: the whole answer must be
+// "c1,c2,...,cn" with 0 <= ci < codebook_size (what constrained decoding guarantees).
+// Lenient (the reference evaluation's rule): every maximal digit run, up to the first
+// value >= codebook_size. Unconstrained sampling reports strict failures and falls back
+// to the lenient codes.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mg {
+
+struct ParsedAnswer {
+  std::vector<int64_t> codes;
+  bool strict_ok = false;
+  std::string error;  // why the strict parse failed ("" when it succeeded)
+};
+
+ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size);
+// Codes from the decimal list "12,5,301" given on a command line or in a prompt file;
+// throws mg::Error (BadInput) naming `what` for a malformed list or a code out of range.
+std::vector<int64_t> parse_code_list(const std::string& text, int64_t codebook_size,
+                                     const std::string& what);
+
+}  // namespace mg

@@ -1,0 +1,106 @@
+#include "trainer/generate/generate.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <set>
+
+#include "dataprep/core/error.h"
+#include "dataprep/instruct/prompt_template.h"
+#include "dataprep/tokenizer/tokenizer.h"
+#include "trainer/generate/answer_parser.h"
+#include "trainer/generate/code_grammar.h"
+#include "trainer/generate/sample_writer.h"
+#include "trainer/generate/token_generator.h"
+#include "trainer/llama/llama_model.h"
+#include "trainer/llama/peft_adapter.h"
+#include "trainer/vqvae/vqvae_codec.h"
+
+namespace mg {
+namespace {
+
+void validate(const std::vector<PromptSpec>& prompts, int64_t codebook) {
+  if (prompts.empty()) throw bad_input("no prompts to generate");
+  std::set<std::string> names;
+  for (const auto& p : prompts) {
+    if (p.text.empty()) throw bad_input("empty motion description").field(p.name);
+    if (!names.insert(p.name).second) throw bad_input("duplicate sample name").field(p.name);
+    if (p.task != TaskKind::T2M && p.condition.empty())
+      throw bad_input(std::string("task ") + task_name(p.task) + " needs condition codes").field(p.name);
+    if (p.task == TaskKind::T2M && !p.condition.empty())
+      throw bad_input("task t2m takes no condition codes").field(p.name);
+    for (int64_t c : p.condition)
+      if (c < 0 || c >= codebook)
+        throw bad_input("condition code " + std::to_string(c) + " is outside the codebook (size " +
+                        std::to_string(codebook) + ")").field(p.name);
+  }
+}
+
+std::string prompt_text(const PromptSpec& p) {
+  std::vector<int16_t> cond(p.condition.begin(), p.condition.end());
+  return render_prompt(task_instruction(p.task), task_input(p.task, p.text, cond));
+}
+
+}  // namespace
+
+std::vector<SampleResult> run_generate(const GenerateJob& job, const std::vector<PromptSpec>& prompts,
+                                       bool write_files) {
+  validate(prompts, job.vqvae.nb_code);
+  const std::string tok_path = job.model.tokenizer.empty() ? job.model.dir + "/tokenizer.model" : job.model.tokenizer;
+  Tokenizer tokenizer(tok_path);
+  LoadedLlama lm = load_llama(job.model.dir, job.model, nullptr, job.device);
+  if (!job.adapter.empty()) load_peft_adapter(job.adapter, *lm.model);
+  lm.model->eval();
+  if (tokenizer.vocab_size() != lm.config.vocab_size)
+    throw bad_input("tokenizer has " + std::to_string(tokenizer.vocab_size()) + " pieces, the model " +
+                    std::to_string(lm.config.vocab_size)).file(tok_path);
+  std::unique_ptr<CodeGrammar> grammar;
+  if (job.opts.constrained)
+    grammar = std::make_unique<CodeGrammar>(tokenizer, job.vqvae.nb_code, job.opts.max_codes);
+  TokenGenerationOptions gen;
+  gen.sampling = {job.opts.temperature, job.opts.top_k, job.opts.top_p};
+  gen.max_new_tokens = job.opts.max_new_tokens;
+  gen.eos_id = tokenizer.eos_id();
+
+  std::vector<SampleResult> results(prompts.size());
+  const size_t batch = size_t(std::max<int64_t>(1, job.opts.batch_size));
+  for (size_t begin = 0; begin < prompts.size(); begin += batch) {
+    const size_t end = std::min(prompts.size(), begin + batch);
+    std::vector<std::vector<int64_t>> ids;
+    std::vector<uint64_t> seeds;
+    for (size_t i = begin; i < end; ++i) {
+      std::vector<int64_t> row = {tokenizer.bos_id()};
+      for (int t : tokenizer.encode(prompt_text(prompts[i]))) row.push_back(t);
+      ids.push_back(std::move(row));
+      seeds.push_back(job.seed * 1000003ull + i);
+    }
+    auto out = generate_tokens(*lm.model, ids, seeds, gen, grammar.get());
+    for (size_t i = begin; i < end; ++i) {
+      SampleResult& r = results[i];
+      r.prompt = prompts[i];
+      r.ended = out[i - begin].ended;
+      std::vector<int> toks(out[i - begin].tokens.begin(), out[i - begin].tokens.end());
+      r.answer = tokenizer.decode(toks);
+      ParsedAnswer parsed = parse_code_answer(r.answer, job.vqvae.nb_code);
+      r.strict_ok = parsed.strict_ok && r.ended;
+      // A cut-off answer is reported as cut off first (a constrained one can fail only so;
+      // its text may then end in a comma), with the parse failure after it.
+      r.error = r.ended ? parsed.error
+                        : "no EOS within max_new_tokens" + (parsed.strict_ok ? "" : " (" + parsed.error + ")");
+      r.codes = parsed.codes;
+      if (int64_t(r.codes.size()) > job.opts.max_codes) r.codes.resize(size_t(job.opts.max_codes));
+    }
+  }
+  for (SampleResult& r : results) {
+    if (!r.codes.empty()) {
+      DecodedMotion m = decode_motion(job.vqvae_weights, job.vqvae, r.codes, job.mean, job.std, job.device);
+      r.features = std::move(m.features);
+      r.joints = std::move(m.positions);
+    }
+    if (!r.strict_ok) spdlog::warn("{}: answer does not parse as codes ({})", r.prompt.name, r.error);
+    if (write_files) r.dir = write_sample(job, r);
+  }
+  return results;
+}
+
+}  // namespace mg

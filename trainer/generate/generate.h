@@ -1,0 +1,63 @@
+#pragma once
+// `generate`: prompts (text, task, pose condition) -> motion codes from the fine-tuned
+// LLaMA -> features -> joints -> files people open. Per sample, in <output>/<name>/:
+//   codes.npy (L) int64, features.npy (4L, D) float32 (HumanML3D-compatible, not
+//   normalized), joints.npy (4L, J, 3) float32 metres, motion.bvh, motion.gif,
+//   strip.png, sample.json (prompt, answer text, parse status, condition frames).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dataprep/h5/instructions_file.h"
+#include "trainer/generate/generate_options.h"
+#include "trainer/llama/lora_options.h"
+#include "trainer/llama/model_options.h"
+#include "trainer/vqvae/vqvae_options.h"
+
+namespace mg {
+
+struct PromptSpec {
+  std::string name;                 // output folder name (unique)
+  std::string text;                 // the motion description
+  TaskKind task = TaskKind::T2M;
+  std::vector<int64_t> condition;   // condition codes (empty for t2m)
+};
+
+struct GenerateJob {
+  ModelOptions model;               // base LLaMA + tokenizer
+  std::string adapter;              // PEFT adapter folder ("" = base model only)
+  std::string vqvae_weights;
+  VqvaeModelOptions vqvae;
+  std::vector<float> mean, std;     // VQ-VAE normalization (motions.h5)
+  std::string skeleton = "humanml3d";
+  double fps = 20;
+  GenerateOptions opts;
+  uint64_t seed = 1234;
+  std::string device = "cpu";
+  std::string output_dir;
+};
+
+struct SampleResult {
+  PromptSpec prompt;
+  std::string answer;               // decoded answer text
+  std::vector<int64_t> codes;       // parsed codes (lenient fallback when strict failed)
+  bool strict_ok = false;
+  bool ended = false;               // EOS produced
+  std::string error;                // strict parse failure reason
+  std::vector<float> features;      // (4L, D) de-normalized; empty when no codes
+  std::vector<float> joints;        // (4L, J, 3)
+  std::string dir;                  // where its files are
+};
+
+// Validates every prompt first (condition codes < codebook size, non-empty text, unique
+// names; mg::Error BadInput otherwise), then generates in batches of opts.batch_size.
+// Writes each sample's files when write_files is set.
+std::vector<SampleResult> run_generate(const GenerateJob& job, const std::vector<PromptSpec>& prompts,
+                                       bool write_files = true);
+
+// Reads a JSON-lines prompt file: one object per line with "text", optional "task"
+// (t2m|init|last|key|inbetween), "codes" (list or "12,5" string), "name". Blank lines
+// are skipped; an empty file or a bad line is an mg::Error naming the file and line.
+std::vector<PromptSpec> read_prompt_file(const std::string& path, int64_t codebook_size);
+
+}  // namespace mg

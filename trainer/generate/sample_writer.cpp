@@ -1,0 +1,85 @@
+#include "trainer/generate/sample_writer.h"
+
+#include <algorithm>
+
+#include "dataprep/bvh/bvh_writer.h"
+#include "dataprep/core/atomic_file.h"
+#include "dataprep/core/json.h"
+#include "dataprep/motion/skeleton.h"
+#include "dataprep/npy/npy.h"
+#include "dataprep/render/motion_render.h"
+
+namespace mg {
+
+std::vector<int64_t> condition_frames(const SampleResult& r, int d) {
+  std::vector<int64_t> frames;
+  const int64_t windows = int64_t(r.codes.size());
+  const int64_t n = int64_t(r.prompt.condition.size());
+  auto add_window = [&](int64_t w) {
+    for (int u = 0; u < d; ++u) frames.push_back(w * d + u);
+  };
+  switch (r.prompt.task) {
+    case TaskKind::T2M: break;
+    case TaskKind::Init:
+      for (int64_t w = 0; w < std::min(n, windows); ++w) add_window(w);
+      break;
+    case TaskKind::Last:
+      for (int64_t w = std::max<int64_t>(0, windows - n); w < windows; ++w) add_window(w);
+      break;
+    case TaskKind::Inbetween:
+      if (windows > 0) { add_window(0); add_window(windows - 1); }
+      break;
+    case TaskKind::Key:
+      for (int64_t w = 0; w < windows; ++w)
+        if (std::find(r.prompt.condition.begin(), r.prompt.condition.end(), r.codes[size_t(w)]) !=
+            r.prompt.condition.end())
+          add_window(w);
+      break;
+  }
+  std::sort(frames.begin(), frames.end());
+  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  return frames;
+}
+
+std::string write_sample(const GenerateJob& job, const SampleResult& r) {
+  const std::string dir = job.output_dir + "/" + r.prompt.name;
+  make_dirs(dir);
+  const Skeleton& sk = skeleton_by_name(job.skeleton);
+  const int64_t frames = r.joints.empty() ? 0 : int64_t(r.joints.size()) / (sk.joints * 3);
+  const auto highlight = condition_frames(r, job.vqvae.downsample());
+  if (!r.codes.empty()) {
+    write_npy_i64(dir + "/codes.npy", r.codes.data(), {int64_t(r.codes.size())});
+    write_npy_f32(dir + "/features.npy", r.features.data(), {frames, sk.feature_dim});
+    write_npy_f32(dir + "/joints.npy", r.joints.data(), {frames, sk.joints, 3});
+    if (job.opts.bvh && sk.joints == 22)
+      write_bvh(dir + "/motion.bvh", std::vector<double>(r.joints.begin(), r.joints.end()), frames, job.fps);
+    if (job.opts.render) {
+      RenderOptions ro;
+      ro.width = ro.height = job.opts.render_size;
+      ro.fps = job.fps;
+      ro.title = r.prompt.text;
+      ro.highlight = highlight;
+      write_motion_gif(dir + "/motion.gif", r.joints.data(), frames, sk, ro);
+      write_motion_strip(dir + "/strip.png", r.joints.data(), frames, sk, ro);
+    }
+  }
+  Json j = Json::object();
+  j["name"] = r.prompt.name;
+  j["text"] = r.prompt.text;
+  j["task"] = task_name(r.prompt.task);
+  Json cond = Json::array(), codes = Json::array(), hl = Json::array();
+  for (int64_t c : r.prompt.condition) cond.push_back(c);
+  for (int64_t c : r.codes) codes.push_back(c);
+  for (int64_t f : highlight) hl.push_back(f);
+  j["condition"] = cond;
+  j["codes"] = codes;
+  j["condition_frames"] = hl;
+  j["answer"] = r.answer;
+  j["parsed"] = r.strict_ok;
+  j["error"] = r.error;
+  j["frames"] = frames;
+  write_file_atomically(dir + "/sample.json", j.dump(2) + "\n");
+  return dir;
+}
+
+}  // namespace mg

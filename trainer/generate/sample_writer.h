@@ -1,0 +1,17 @@
+#pragma once
+// The files of one generated sample (see generate.h).
+#include <string>
+
+#include "trainer/generate/generate.h"
+
+namespace mg {
+
+// Writes <job.output_dir>/<name>/...; returns that folder. Each file is atomic; the
+// folder's sample.json is written last.
+std::string write_sample(const GenerateJob& job, const SampleResult& r);
+
+// Frames of the generated motion that show the pose condition: the first / last
+// windows for init / last / inbetween, and every window whose code is a key code.
+std::vector<int64_t> condition_frames(const SampleResult& r, int downsample);
+
+}  // namespace mg

@@ -1,0 +1,50 @@
+// AdaptedLinear: a frozen projection with an optional LoRA side branch (PEFT math).
+#include <cmath>
+
+#include "dataprep/core/error.h"
+#include "trainer/llama/llama_model.h"
+
+namespace mg {
+
+AdaptedLinear::AdaptedLinear(torch::Tensor weight) : weight_(std::move(weight)) {
+  weight_.set_requires_grad(false);
+}
+
+void AdaptedLinear::add_lora(int64_t rank, double alpha, double dropout, torch::ScalarType dtype,
+                             at::Generator& gen) {
+  if (has_lora()) throw internal_error("LoRA added twice to one projection");
+  const int64_t out = weight_.size(0), in = weight_.size(1);
+  // kaiming_uniform_(a = sqrt(5)) on (r, in): gain sqrt(2 / (1 + a^2)) = sqrt(1/3),
+  // bound = gain * sqrt(3 / fan_in) = 1 / sqrt(in).
+  const double bound = 1.0 / std::sqrt(double(in));
+  torch::Tensor a = torch::empty({rank, in}, torch::kFloat64).uniform_(-bound, bound, gen);
+  lora_a_ = register_parameter("lora_A", a.to(weight_.device(), dtype));
+  lora_b_ = register_parameter("lora_B", torch::zeros({out, rank}, torch::dtype(dtype).device(weight_.device())));
+  scale_ = alpha / double(rank);
+  dropout_ = dropout;
+}
+
+torch::Tensor AdaptedLinear::forward(const torch::Tensor& x) {
+  const torch::Tensor& w = merged_.defined() ? merged_ : weight_;
+  torch::Tensor y = torch::linear(x, w.scalar_type() == x.scalar_type() ? w : w.to(x.scalar_type()));
+  if (!has_lora() || merged()) return y;
+  torch::Tensor xl = x.to(lora_a_.scalar_type());
+  if (dropout_ > 0 && is_training()) xl = torch::dropout(xl, dropout_, true);
+  torch::Tensor delta = torch::linear(torch::linear(xl, lora_a_), lora_b_).mul(scale_);
+  return y + delta.to(y.scalar_type());
+}
+
+torch::Tensor AdaptedLinear::effective_weight() const {
+  if (!has_lora()) return weight_;
+  torch::NoGradGuard no_grad;
+  const auto wide = lora_a_.scalar_type();
+  return (weight_.to(wide) + torch::mm(lora_b_, lora_a_).mul(scale_)).to(weight_.scalar_type());
+}
+
+void AdaptedLinear::merge() {
+  if (has_lora() && !merged()) merged_ = effective_weight();
+}
+
+void AdaptedLinear::unmerge() { merged_ = torch::Tensor(); }
+
+}  // namespace mg

@@ -1,0 +1,150 @@
+#pragma once
+// LlamaModel: Hugging Face LLaMA math in libtorch, with optional LoRA (PEFT math).
+//   x = embed_tokens[tokens]
+//   per layer: x += o_proj(attn(rope(q_proj(n1)), rope(k_proj(n1)), v_proj(n1)))
+//              x += down_proj(silu(gate_proj(n2)) * up_proj(n2)),  n = RMSNorm(x)
+//   logits = lm_head(RMSNorm(x))  (lm_head = embed_tokens when tied)
+// RMSNorm: w * (x * rsqrt(mean(x^2) + eps)) computed in float32, as HF does.
+// RoPE: HF rotate-half; inv_freq_j = theta^(-2j/hd); positions start at 0 per row.
+// Attention: causal, grouped-query (query head h uses KV head h / (nH/nKV)), softmax in
+// float32, right padding masked (no query attends to a key at or beyond its row length).
+// Frozen weights are buffers (requires_grad false) kept in the dtype they were given
+// in; LoRA A/B are the only parameters.
+// Shapes: B batch, T/t tokens, H hidden, V vocab, nH/nKV heads, hd head_dim, r rank.
+#include <torch/torch.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "checkpoints/safetensors/safetensors.h"
+#include "trainer/llama/llama.h"
+
+namespace mg {
+
+// The seven projection names LoRA may target, in the order lora_parameters() lists them.
+const std::vector<std::string>& lora_target_names();
+
+// A frozen projection y = x W^T with an optional LoRA branch
+// y += (alpha/r) * B(A(dropout(x))), evaluated in the LoRA dtype (PEFT's math).
+class AdaptedLinear : public torch::nn::Module {
+ public:
+  explicit AdaptedLinear(torch::Tensor weight);  // (out, in), kept as given
+  // Adds A ~ U(-1/sqrt(in), 1/sqrt(in)) (Kaiming-uniform a=sqrt5) drawn from `gen`
+  // (a CPU generator) and B = 0, both in `dtype` on the weight's device.
+  void add_lora(int64_t rank, double alpha, double dropout, torch::ScalarType dtype,
+                at::Generator& gen);
+  torch::Tensor forward(const torch::Tensor& x);  // (..., in) -> (..., out), x's dtype
+  bool has_lora() const { return lora_a_.defined(); }
+  // merge(): the effective weight becomes W + scale*B*A (a new tensor in W's dtype, the
+  // original is kept); unmerge() restores the original exactly. Idempotent.
+  void merge();
+  void unmerge();
+  bool merged() const { return merged_.defined(); }
+  // W, or W + scale*B*A computed now (for export), in W's dtype.
+  torch::Tensor effective_weight() const;
+  void set_alpha(double alpha) { scale_ = alpha / double(lora_a_.size(0)); }
+  double scale() const { return scale_; }
+
+  torch::Tensor weight_;   // (out, in) frozen base weight, storage dtype
+  torch::Tensor merged_;   // (out, in) W + scale*B*A while merged, else undefined
+  torch::Tensor lora_a_;   // (r, in) trainable
+  torch::Tensor lora_b_;   // (out, r) trainable
+
+ private:
+  double scale_ = 0.0, dropout_ = 0.0;
+};
+
+class LlamaModel : public torch::nn::Module {
+ public:
+  // `weights`: every HF tensor name of the checkpoint (see spec 4.3) -> tensor, already
+  // on the target device and in the storage dtype. Shapes are checked against `c`
+  // (mg::Error BadInput naming the tensor). `compute` is the activation dtype.
+  LlamaModel(const LlamaConfig& c, const std::map<std::string, torch::Tensor>& weights,
+             torch::ScalarType compute, const std::string& source);
+
+  // tokens (B,T) int64; lengths (B) int64 in [1,T], right padding; undefined = all T.
+  // Returns logits (B,T,V) float32 (float64 when computing in float64). Positions at or past a row's length are defined but
+  // meaningless.
+  torch::Tensor forward(const torch::Tensor& tokens, const torch::Tensor& lengths = {});
+  // The final-norm hidden states (B,T,H) in the compute dtype, and the head applied to
+  // any (..., H) slice of them -> (..., V) float32: lets a loss chunk over T.
+  torch::Tensor forward_hidden(const torch::Tensor& tokens, const torch::Tensor& lengths = {});
+  torch::Tensor lm_head(const torch::Tensor& hidden);
+
+  // Incremental decoding: appends tokens (B,t) at positions cache.lengths[b] + i and
+  // returns their logits (B,t,V) float32. `counts` (B) int64 in [0,t]: how many of the t
+  // tokens of row b are real (right padded); undefined = all t. cache.lengths += counts.
+  // Throws mg::Error (BadInput) when a row would exceed the cache's capacity.
+  torch::Tensor forward_cached(const torch::Tensor& tokens, KvCache& cache,
+                               const torch::Tensor& counts = {});
+  // An empty cache for `batch` rows of at most `max_tokens` tokens (compute dtype).
+  KvCache new_cache(int64_t batch, int64_t max_tokens) const;
+
+  // Adds fresh LoRA branches per `lora` (targets validated, mg::Error naming a bad one).
+  void add_lora(const LoraOptions& lora);
+  bool has_lora() const { return !lora_targets_.empty(); }
+  const std::vector<std::string>& lora_targets() const { return lora_targets_; }
+  int64_t lora_rank() const;
+  // PEFT tensor names without the adapter name, stable order (layer, target in
+  // lora_target_names() order, A then B):
+  // base_model.model.model.layers.N.self_attn.q_proj.lora_A.weight (r, in) ...
+  std::vector<std::pair<std::string, torch::Tensor>> lora_parameters();
+  int64_t trainable_parameter_count() const;
+  void set_lora_alpha(double alpha);
+  void merge_lora();
+  void unmerge_lora();
+
+  // HF name -> effective weight (merged with LoRA when present), for save_merged.
+  std::vector<std::pair<std::string, torch::Tensor>> export_weights() const;
+  const LlamaConfig& config() const { return config_; }
+  torch::Device device() const { return embed_.device(); }
+  torch::ScalarType compute_dtype() const { return compute_; }
+
+ private:
+  struct Layer {
+    torch::Tensor input_norm;   // (H)
+    torch::Tensor post_norm;    // (H)
+    std::map<std::string, std::shared_ptr<AdaptedLinear>> proj;  // q,k,v,o,gate,up,down
+  };
+  torch::Tensor embed_rows(const torch::Tensor& tokens) const;           // (B,T,H)
+  torch::Tensor block(int64_t l, const torch::Tensor& x, const torch::Tensor& cos,
+                      const torch::Tensor& sin, const torch::Tensor& mask, KvCache* cache,
+                      const torch::Tensor& write_pos);
+  torch::Tensor rms_norm(const torch::Tensor& x, const torch::Tensor& w) const;
+  std::pair<torch::Tensor, torch::Tensor> rope_tables(const torch::Tensor& positions) const;
+
+  LlamaConfig config_;
+  torch::ScalarType compute_;
+  std::vector<Layer> layers_;
+  std::vector<std::string> lora_targets_;
+  torch::Tensor embed_;       // (V, H) frozen
+  torch::Tensor final_norm_;  // (H)
+  torch::Tensor head_;        // (V, H); aliases embed_ when tied
+  torch::Tensor inv_freq_;    // (hd/2) float32
+};
+
+// Loads an HF model folder (config.json + model.safetensors or sharded index) onto
+// `device` ("cpu" | "cuda" | "cuda:N"). On CPU with weights_dtype auto (or equal to the
+// file's) the base tensors alias the memory-mapped files (zero copy; the mapping lives
+// as long as any tensor). `lora` == nullptr: no LoRA; else fresh LoRA, or the PEFT
+// adapter lora->init_adapter. Every tensor of the checkpoint must be consumed and every
+// expected one present (mg::Error BadInput naming folder/tensor otherwise). Logs the
+// trainable parameter count.
+LoadedLlama load_llama(const std::string& hf_dir, const ModelOptions& m,
+                       const LoraOptions* lora, const std::string& device = "cpu");
+
+// Writes a random LLaMA in the HF layout (config.json + model.safetensors, or
+// model-0000k-of-0000n.safetensors + index when shard_bytes > 0 splits it) for tests,
+// benchmarks and the demo. Weights ~ N(0, 1/in), norms ~ 1 + N(0, 0.1^2); `dtype` F32,
+// BF16 or F16. Deterministic in `seed`. Writes each file atomically.
+void write_random_llama(const std::string& dir, const LlamaConfig& c, uint64_t seed,
+                        DType dtype, uint64_t shard_bytes = 0);
+
+// Torch <-> safetensors dtype codes (F32, BF16, F16, F64, I64, I32); mg::Error otherwise.
+torch::ScalarType torch_dtype_of(DType t);
+DType safetensors_dtype_of(torch::ScalarType t);
+
+}  // namespace mg

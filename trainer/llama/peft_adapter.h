@@ -1,0 +1,31 @@
+#pragma once
+// PEFT adapter export/import (spec 4.3) and merged HF export.
+//   <dir>/adapter_config.json   peft_type LORA, task_type CAUSAL_LM, r, lora_alpha, ...
+//   <dir>/adapter_model.safetensors
+//     base_model.model.model.layers.N.self_attn.q_proj.lora_A.weight (r, in), ...lora_B.weight (out, r)
+// Tensors are written float32 (PEFT loads them in the model's dtype).
+#include <string>
+
+#include "checkpoints/safetensors/safetensors.h"
+#include "trainer/llama/llama_model.h"
+
+namespace mg {
+
+// Writes both files atomically (the directory is created). `lora` supplies r, alpha,
+// dropout and targets for the config; they must match the model's adapters.
+void save_peft_adapter(const std::string& dir, LlamaModel& model, const LoraOptions& lora,
+                       const std::string& base_model_name);
+
+// Reads a PEFT adapter into `model`: adds LoRA branches for the adapter's targets if the
+// model has none (or checks they match), copies every tensor (shape checked), sets the
+// scale from lora_alpha / r. Accepts names with or without the ".default" adapter name.
+// Strict accounting: an unknown or unconsumed tensor, a missing one, a different rank
+// or an unsupported config (bias != none, fan_in_fan_out, rank_pattern...) is an
+// mg::Error (BadInput) naming the file and key. Returns the options it read.
+LoraOptions load_peft_adapter(const std::string& dir, LlamaModel& model);
+
+// Writes the merged model (W + scale*B*A for adapted projections) in the HF layout:
+// config.json + model.safetensors in `dtype` (F32/BF16/F16).
+void save_merged(const std::string& dir, const LlamaModel& model, DType dtype);
+
+}  // namespace mg
