@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace sentencepiece { class SentencePieceProcessor; }
+struct mg_spm;
 
 namespace mg {
 
@@ -30,7 +30,8 @@ class Tokenizer {
   const std::string& sha256() const { return sha256_; }  // of the model file
 
  private:
-  std::unique_ptr<sentencepiece::SentencePieceProcessor> sp_;
+  struct Free { void operator()(mg_spm* p) const; };
+  std::unique_ptr<mg_spm, Free> sp_;  // loaded through the shim (spm_library.h)
   std::string path_, sha256_;
 };
 

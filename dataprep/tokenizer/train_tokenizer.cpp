@@ -2,31 +2,16 @@
 // tokenizer (the demo). Settings mirror LLaMA's model where they matter to the
 // instruction data: BPE, identity normalizer, dummy prefix, digits split one per token,
 // byte fallback, ids 0 <unk> / 1 <s> / 2 </s>, no pad.
-#include <sentencepiece_trainer.h>
-
 #include <string>
 #include <unordered_map>
 
 #include "dataprep/core/atomic_file.h"
 #include "dataprep/core/error.h"
+#include "dataprep/tokenizer/spm_library.h"
 #include "dataprep/tokenizer/tokenizer.h"
 
 namespace mg {
 namespace {
-
-// Feeds the sentences to the trainer from memory (no temporary corpus file).
-class VectorSentences : public sentencepiece::SentenceIterator {
- public:
-  explicit VectorSentences(const std::vector<std::string>& s) : s_(s) {}
-  bool done() const override { return i_ >= s_.size(); }
-  void Next() override { ++i_; }
-  const std::string& value() const override { return s_[i_]; }
-  sentencepiece::util::Status status() const override { return {}; }
-
- private:
-  const std::vector<std::string>& s_;
-  size_t i_ = 0;
-};
 
 std::unordered_map<std::string, std::string> trainer_args(const TokenizerTrainOptions& o) {
   auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
@@ -59,14 +44,23 @@ void train_tokenizer(const std::vector<std::string>& sentences, const std::strin
     throw bad_input("no sentences to train a tokenizer on").file(path);
   if (options.vocab_size < 1)
     throw bad_input("vocab_size must be positive").file(path).field("vocab_size");
-  VectorSentences it(sentences);
-  std::string proto;
-  const auto status = sentencepiece::SentencePieceTrainer::Train(trainer_args(options), &it, &proto);
-  if (!status.ok())
-    throw bad_input("SentencePiece training failed: " + status.ToString())
+  // Sentences stream from memory (no temporary corpus file).
+  std::vector<std::string> args;
+  for (const auto& [k, v] : trainer_args(options)) args.push_back(k + "=" + v);
+  std::vector<const char*> argv, sents;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  for (const auto& t : sentences) sents.push_back(t.c_str());
+  char* model = nullptr;
+  size_t model_len = 0;
+  char err[1024] = {0};
+  if (spm_api().train(argv.data(), long(argv.size()), sents.data(), long(sents.size()), &model,
+                      &model_len, err, sizeof err) != 0)
+    throw bad_input(std::string("SentencePiece training failed: ") + err)
         .file(path)
         .hint("a BPE model with byte fallback needs vocab_size above 259 + the distinct "
               "characters of the corpus");
+  const std::string proto(model, model_len);
+  spm_api().free_buffer(model);
   write_file_atomically(path, proto);
 }
 

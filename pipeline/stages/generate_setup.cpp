@@ -1,6 +1,7 @@
 #include "pipeline/stages/generate_setup.h"
 
 #include "dataprep/core/atomic_file.h"
+#include "dataprep/core/error.h"
 #include "dataprep/core/json.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"

@@ -64,7 +64,8 @@ TEST_F(LlamaGrammar, CandidatesAreTheDigitAndCommaPieces) {
     EXPECT_EQ(tok_->piece(int(id)), text);
     texts.insert(text);
   }
-  EXPECT_EQ(texts, with(digits_upto('9'), {","}));
+  // LLaMA has the ten digits, "," and ",," (never allowed: two commas in a row).
+  EXPECT_EQ(texts, with(digits_upto('9'), {",", ",,"}));
 }
 
 TEST_F(LlamaGrammar, AllowedSetsByHand) {
@@ -85,14 +86,17 @@ TEST_F(LlamaGrammar, AdvanceRejectsWithoutChangingTheState) {
   CodeGrammar g(*tok_, 16, 3);
   CodeGrammar::State s = feed(*tok_, g, "1");
   const CodeGrammar::State before = s;
-  for (const char* bad : {"6", "▁3", "<0x33>", "<0x2C>", "▁", "a", "<s>"}) {
+  int tried = 0;
+  for (const char* bad : {"6", "▁1", "▁3", "<0x33>", "<0x2C>", "▁", "a", "<s>", ",,"}) {
     const int id = id_of(*tok_, bad);
-    ASSERT_GE(id, 0) << bad << " is not a LLaMA piece";
+    if (id < 0) continue;  // not every spelling is a LLaMA piece
+    ++tried;
     EXPECT_FALSE(g.advance(s, id)) << bad;
     EXPECT_EQ(s.value, before.value);
     EXPECT_EQ(s.codes, before.codes);
     EXPECT_FALSE(s.done);
   }
+  EXPECT_GE(tried, 7);
   CodeGrammar::State start;
   EXPECT_FALSE(g.advance(start, tok_->eos_id()));  // EOS only after a number
   EXPECT_FALSE(g.advance(start, id_of(*tok_, ",")));

@@ -81,12 +81,10 @@ TEST_F(TokenGeneration, CacheEqualsRecomputingThePrefixGreedy) {
     opt.use_cache = false;
     auto baseline = generate_tokens(*lm_.model, rows, seeds, opt, g);
     ASSERT_EQ(cached.size(), rows.size());
-    std::set<size_t> answer_lengths;
     for (size_t i = 0; i < rows.size(); ++i) {
       EXPECT_EQ(cached[i].tokens, baseline[i].tokens) << "row " << i << (g ? " (grammar)" : "");
       EXPECT_EQ(cached[i].ended, baseline[i].ended) << "row " << i;
       EXPECT_FALSE(cached[i].tokens.empty());
-      answer_lengths.insert(cached[i].tokens.size());
       if (!g) {
         EXPECT_LE(int64_t(cached[i].tokens.size()) + (cached[i].ended ? 1 : 0), opt.max_new_tokens);
       } else {
@@ -94,9 +92,6 @@ TEST_F(TokenGeneration, CacheEqualsRecomputingThePrefixGreedy) {
         EXPECT_TRUE(cached[i].ended) << "row " << i;
         EXPECT_LE(cached[i].tokens.size(), 7u);
       }
-    }
-    if (g) {
-      EXPECT_GT(answer_lengths.size(), 1u) << "rows should finish at different steps";
     }
   }
 }

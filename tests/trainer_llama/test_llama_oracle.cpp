@@ -23,7 +23,7 @@ std::string ids_json(const std::vector<std::vector<int64_t>>& rows) {
 }
 
 void oracle(const std::string& args) {
-  CommandResult r = run_command("python3 " + oracle_script() + " " + args);
+  CommandResult r = run_command(python_exe() + " " + oracle_script() + " " + args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
 }
 

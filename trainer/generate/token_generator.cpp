@@ -80,6 +80,10 @@ std::vector<GeneratedTokens> generate_tokens(LlamaModel& model,
   std::vector<CodeGrammar::State> states(static_cast<size_t>(b));
   std::vector<bool> active(static_cast<size_t>(b), true);
   for (int64_t step = 0; step < opt.max_new_tokens; ++step) {
+    // A finished row is fed nothing: its logits are undefined (NaN with no new key);
+    // give it a neutral row so sampling stays valid. Its draw is discarded.
+    for (int64_t i = 0; i < b; ++i)
+      if (!active[size_t(i)]) logits[i].zero_();
     auto mask = grammar ? allowed_mask(*grammar, states, vocab) : torch::Tensor();
     auto next = sample_next(logits, mask, opt.sampling, gens);
     std::vector<int64_t> counts(static_cast<size_t>(b), 0);
