@@ -80,7 +80,9 @@ H5File H5File::create(const std::string& path, const std::string& display) {
   silence_hdf5_errors();
   std::string name = display.empty() ? file_name_of(path) : display;
   H5Handle fapl = strong_close_fapl();
-  hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+  H5Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+  H5Pset_obj_track_times(fcpl.get(), 0);  // the root group too
+  hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
   if (id < 0) throw bad_input(with_reason("cannot create HDF5 file")).file(name);
   return H5File(H5Handle(id), name);
 }
@@ -127,7 +129,9 @@ void H5File::create_group(const std::string& path) {
   silence_hdf5_errors();
   if (exists(path)) return;
   ensure_parents(path);
-  H5Handle g(H5Gcreate2(file_.get(), path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  H5Handle gcpl(H5Pcreate(H5P_GROUP_CREATE));
+  H5Pset_obj_track_times(gcpl.get(), 0);  // no timestamps: same input, same bytes
+  H5Handle g(H5Gcreate2(file_.get(), path.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT));
   if (!g.valid()) throw error(path, with_reason("cannot create group"));
 }
 

@@ -61,6 +61,7 @@ std::string rows_message(int64_t got, int64_t want, const std::string& expectati
 H5Handle creation_plist(const std::vector<hsize_t>& dims, size_t elem_size,
                         const H5WriteOptions& opts) {
   H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_obj_track_times(dcpl.get(), 0);  // no timestamps: same input, same bytes
   int64_t elements = 1;
   for (hsize_t d : dims) elements *= int64_t(d);
   bool chunked = elements > 0 && (elements >= opts.chunk_threshold || opts.gzip > 0);

@@ -14,7 +14,7 @@
 #include "dataprep/layout/split_lists.h"
 #include "dataprep/prepare/clip_plan.h"
 #include "dataprep/prepare/extraction.h"
-#include "dataprep/prepare/input_hashes.h"
+#include "dataprep/core/input_hash.h"
 #include "dataprep/prepare/prepare_source.h"
 #include "dataprep/prepare/prepare_stats.h"
 

@@ -8,37 +8,13 @@
 
 #include "dataprep/core/atomic_file.h"
 #include "dataprep/core/error.h"
+#include "dataprep/core/input_hash.h"
 #include "dataprep/core/json.h"
 #include "dataprep/core/sha256.h"
 
 namespace mg {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string hash_input(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    // A dataset folder can hold tens of thousands of files: hash the listing (relative
-    // name, size, mtime) instead of every byte.
-    std::vector<std::string> rows;
-    for (auto it = fs::recursive_directory_iterator(path, ec);
-         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-      if (!it->is_regular_file(ec)) continue;
-      auto mtime = fs::last_write_time(it->path(), ec).time_since_epoch().count();
-      rows.push_back(fs::relative(it->path(), path).string() + "\t" +
-                     std::to_string(it->file_size(ec)) + "\t" + std::to_string(mtime));
-    }
-    std::sort(rows.begin(), rows.end());
-    Sha256 h;
-    for (const auto& r : rows) h.update(r + "\n");
-    return "dir:" + h.hex();
-  }
-  if (!fs::exists(path, ec)) return "missing";
-  return sha256_file(path);
-}
-
-}  // namespace
 
 std::string stamp_path(const Stage& stage, const Config& config) {
   return config.in_work_dir(".stamps/" + stage.name + ".json");
@@ -50,7 +26,7 @@ std::string stage_fingerprint(const Stage& stage, const Config& config) {
   h.update("seed " + std::to_string(config.run.seed) + " device " + config.run.device + "\n");
   for (const auto& s : stage.sections) h.update(dump_config(config, s));
   if (stage.inputs)
-    for (const auto& in : stage.inputs(config)) h.update(in + "=" + hash_input(in) + "\n");
+    for (const auto& in : stage.inputs(config)) h.update(in + "=" + hash_input_path(in) + "\n");
   return h.hex();
 }
 

@@ -87,6 +87,8 @@ TEST(InstructDataset, SameSeedSameFileOtherSeedOtherConditions) {
   run_instruct(o, a, 99, 1, "cfg");
   run_instruct(o, b, 99, 2, "cfg");  // thread count must not matter
   run_instruct(o, c, 100, 2, "cfg");
+  // Same seed: the very same bytes (HDF5 object timestamps are off).
+  EXPECT_EQ(read_file(a.output), read_file(b.output));
   InstructionsFile fa = read_instructions(a.output), fb = read_instructions(b.output),
                    fc = read_instructions(c.output);
   for (const char* split : {"train", "val"}) {

@@ -1,4 +1,4 @@
-#include "dataprep/prepare/input_hashes.h"
+#include "dataprep/core/input_hash.h"
 
 #include <algorithm>
 #include <filesystem>
