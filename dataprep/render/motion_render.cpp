@@ -90,7 +90,7 @@ Image render_one(const float* joints, int64_t frames, int64_t t, const Skeleton&
       double ax, ay, bx, by;
       cam.project(a[0], a[1], a[2], ax, ay);
       cam.project(b[0], b[1], b[2], bx, by);
-      draw_line(img, ax, ay, bx, by, cond ? kOrange : chain_color(c), thick);
+      draw_line(img, ax, ay, bx, by, cond ? uint8_t(kOrange) : chain_color(c), thick);
     }
   }
   if (cond) {

@@ -56,8 +56,9 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
     const double cond = t.at("recon").at("mean").as_double();
     const double text = t.at("recon_text_only").at("mean").as_double();
     RecordProperty(task + "_recon", std::to_string(cond) + " vs text-only " + std::to_string(text));
-    if (task == "init" || task == "last")
+    if (task == "init" || task == "last") {
       EXPECT_LT(cond, text) << task << ": condition " << cond << " vs text-only " << text;
+    }
   }
 
   // Nothing changed: every stage is skipped.
