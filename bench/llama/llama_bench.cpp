@@ -88,7 +88,7 @@ double cpp_train_tokens_per_s(const std::string& dir, const LoraOptions& lo, int
 }
 
 double eager_train_tokens_per_s(const LlamaConfig& c, const LoraOptions& lo, int64_t B, int64_t T, int iters) {
-  const std::string cmd = "python3 " + std::string(MG_BENCH_DIR) + "/eager_lora_bench.py " +
+  const std::string cmd = "/usr/bin/python3 " + std::string(MG_BENCH_DIR) + "/eager_lora_bench.py " +
                           std::to_string(c.hidden_size) + " " + std::to_string(c.intermediate_size) + " " +
                           std::to_string(c.num_hidden_layers) + " " + std::to_string(c.num_attention_heads) + " " +
                           std::to_string(c.vocab_size) + " " + std::to_string(T) + " " + std::to_string(B) + " " +

@@ -43,7 +43,7 @@ std::map<std::string, double> run_python(const std::string& python, int threads,
 int main(int argc, char** argv) {
   std::map<std::string, std::string> a = {{"threads", "2"}, {"steps", "3"}, {"batch", "32"},
                                           {"window", "64"}, {"clips", "20"}, {"clip-len", "196"},
-                                          {"device", "cpu"}, {"python", "python3"}};
+                                          {"device", "cpu"}, {"python", "/usr/bin/python3"}};
   for (int i = 1; i + 1 < argc; i += 2) a[std::string(argv[i]).substr(2)] = argv[i + 1];
   const int threads = std::stoi(a["threads"]), steps = std::stoi(a["steps"]), batch = std::stoi(a["batch"]);
   const int window = std::stoi(a["window"]), clips = std::stoi(a["clips"]), clip_len = std::stoi(a["clip-len"]);
