@@ -26,4 +26,5 @@ target_link_libraries(mg_pipeline PUBLIC yaml-cpp spdlog::spdlog mg_dataprep_cor
 add_executable(motiongpt ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cpp
                ${CMAKE_CURRENT_SOURCE_DIR}/cli/blas_check.cpp)
 target_link_libraries(motiongpt PRIVATE mg_pipeline mg_warnings ${CMAKE_DL_LIBS})
+mg_link_runtime(motiongpt)
 set_target_properties(motiongpt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

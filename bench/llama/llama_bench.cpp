@@ -8,12 +8,14 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
 
 #include "trainer/llama/llama_model.h"
+#include "trainer/runtime/cpu_caching_allocator.h"
 
 namespace mg {
 namespace {
@@ -34,17 +36,30 @@ std::string run_capture(const std::string& cmd) {
   return out;
 }
 
-// Best fp32 GEMM rate over a few 2048^3 products: the "peak" MFU is measured against.
+// Best fp32 GEMM rate over a few 2048^3 products into a preallocated result: the
+// "peak" MFU is measured against.
 double matmul_peak_flops() {
-  torch::Tensor a = torch::randn({2048, 2048}), b = torch::randn({2048, 2048});
-  torch::mm(a, b);
+  torch::Tensor a = torch::randn({2048, 2048}), b = torch::randn({2048, 2048}), c = torch::empty({2048, 2048});
+  torch::mm_out(c, a, b);
   double best = 0;
   for (int i = 0; i < 5; ++i) {
     auto t0 = Clock::now();
-    torch::Tensor c = torch::mm(a, b);
+    torch::mm_out(c, a, b);
     best = std::max(best, 2.0 * 2048 * 2048 * 2048 / seconds_since(t0));
   }
   return best;
+}
+
+// The eager baseline runs twice: in the user's environment (what a PyTorch user gets),
+// and with the environment equivalents of this project's runtime (trainer/runtime/:
+// OMP_WAIT_POLICY=PASSIVE, and glibc kept from returning large blocks to the kernel in
+// place of the caching allocator), so the table separates runtime from kernel gains.
+std::string user_environment() {
+  const char* d = std::getenv("MG_OMP_WAIT_POLICY_DEFAULTED");
+  return d && std::string(d) == "1" ? "env -u OMP_WAIT_POLICY -u MG_OMP_WAIT_POLICY_DEFAULTED " : "";
+}
+const char* tuned_environment() {
+  return "env OMP_WAIT_POLICY=PASSIVE MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=68719476736 ";
 }
 
 LlamaConfig train_config() {
@@ -74,10 +89,12 @@ double cpp_train_tokens_per_s(const std::string& dir, const LoraOptions& lo, int
   m.model->train();
   torch::manual_seed(0);
   torch::Tensor tokens = torch::randint(0, m.config.vocab_size, {B, T}, torch::kInt64);
+  // The fine-tuning step as `finetune` runs it (summed_token_loss): hidden states, then
+  // the chunked head loss over every position that predicts a next token.
+  torch::Tensor targets = tokens.narrow(1, 1, T - 1).reshape({-1});
   auto step = [&] {
-    torch::Tensor logits = m.model->forward(tokens);
-    torch::Tensor loss = torch::cross_entropy_loss(logits.narrow(1, 0, T - 1).reshape({-1, m.config.vocab_size}),
-                                                   tokens.narrow(1, 1, T - 1).reshape({-1}));
+    torch::Tensor hidden = m.model->forward_hidden(tokens);
+    torch::Tensor loss = m.model->token_loss(hidden.narrow(1, 0, T - 1).reshape({-1, m.config.hidden_size}), targets);
     loss.backward();
     for (auto& p : m.model->parameters()) p.mutable_grad() = torch::Tensor();
   };
@@ -87,8 +104,9 @@ double cpp_train_tokens_per_s(const std::string& dir, const LoraOptions& lo, int
   return double(B * T * iters) / seconds_since(t0);
 }
 
-double eager_train_tokens_per_s(const LlamaConfig& c, const LoraOptions& lo, int64_t B, int64_t T, int iters) {
-  const std::string cmd = "/usr/bin/python3 " + std::string(MG_BENCH_DIR) + "/eager_lora_bench.py " +
+double eager_train_tokens_per_s(const std::string& env, const LlamaConfig& c, const LoraOptions& lo, int64_t B,
+                                int64_t T, int iters) {
+  const std::string cmd = env + "/usr/bin/python3 " + std::string(MG_BENCH_DIR) + "/eager_lora_bench.py " +
                           std::to_string(c.hidden_size) + " " + std::to_string(c.intermediate_size) + " " +
                           std::to_string(c.num_hidden_layers) + " " + std::to_string(c.num_attention_heads) + " " +
                           std::to_string(c.vocab_size) + " " + std::to_string(T) + " " + std::to_string(B) + " " +
@@ -177,6 +195,7 @@ std::string num(double v, const char* unit) {
 
 int main(int argc, char** argv) {
   using namespace mg;
+  install_cpu_caching_allocator();
   spdlog::set_level(spdlog::level::warn);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   int iters = 3, rss_layers = 16, gen_sample = 1;
@@ -199,13 +218,16 @@ int main(int argc, char** argv) {
               torch::get_num_threads());
   const double peak = matmul_peak_flops();
   const double ours = cpp_train_tokens_per_s((tmp / "d512").string(), lo, B, T, iters);
-  const double eager = eager_train_tokens_per_s(c, lo, B, T, iters);
+  const double eager = eager_train_tokens_per_s(user_environment(), c, lo, B, T, iters);
+  const double tuned = eager_train_tokens_per_s(tuned_environment(), c, lo, B, T, iters);
   const double mfu = ours * train_step_flops(c, lo, B, T) / double(B * T) / peak;
   const double eager_mfu = eager * train_step_flops(c, lo, B, T) / double(B * T) / peak;
   auto [cached, recompute] = generation_tokens_per_s((tmp / "d512").string(), 16, 200, gen_sample);
   std::printf("\n%-44s %16s %16s %9s  %s\n", "benchmark", "ours", "baseline", "ratio", "target");
   print_row("LoRA fwd+bwd tokens/s (vs PyTorch eager)", num(ours, "tok/s"), num(eager, "tok/s"),
             eager > 0 ? ours / eager : 0, ">= 1.5x");
+  print_row("  (vs eager with this runtime's environment)", num(ours, "tok/s"), num(tuned, "tok/s"),
+            tuned > 0 ? ours / tuned : 0, "");
   print_row("MFU vs fp32 matmul peak " + num(peak / 1e9, "GFLOP/s"), num(100 * mfu, "%"), num(100 * eager_mfu, "%"),
             mfu, ">= 0.6");
   if (gen_sample > 1) std::printf("(recompute timed on every %d-th step, scaled)\n", gen_sample);

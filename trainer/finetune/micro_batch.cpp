@@ -43,10 +43,7 @@ torch::Tensor summed_token_loss(LlamaModel& model, const MicroBatch& batch) {
   const int64_t H = hidden.size(-1);
   torch::Tensor flat_targets = batch.targets.reshape({-1});                 // (B*T)
   torch::Tensor rows = flat_targets.ne(-1).nonzero().squeeze(1);            // (N)
-  torch::Tensor logits = model.lm_head(hidden.reshape({-1, H}).index_select(0, rows));  // (N,V)
-  return torch::nn::functional::cross_entropy(
-      logits.to(torch::kFloat32), flat_targets.index_select(0, rows),
-      torch::nn::functional::CrossEntropyFuncOptions().reduction(torch::kSum));
+  return model.token_loss(hidden.reshape({-1, H}).index_select(0, rows), flat_targets.index_select(0, rows));
 }
 
 }  // namespace mg

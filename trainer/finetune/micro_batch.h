@@ -36,7 +36,7 @@ MicroBatch make_micro_batch(const InstructionSplit& split, const std::vector<int
 
 // Sum (not mean) of the cross-entropy over the loss tokens, float32 scalar: the caller
 // divides by the global token count after the gradient sync. The LM head runs only on
-// the N rows that are in the loss: (N,H) -> (N,V).
+// the N rows that are in the loss, chunked (LlamaModel::token_loss).
 torch::Tensor summed_token_loss(LlamaModel& model, const MicroBatch& batch);
 
 }  // namespace mg

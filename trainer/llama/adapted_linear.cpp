@@ -2,9 +2,24 @@
 #include <cmath>
 
 #include "dataprep/core/error.h"
+#include "trainer/llama/decode_gemv.h"
 #include "trainer/llama/llama_model.h"
 
 namespace mg {
+
+torch::Tensor frozen_linear(const torch::Tensor& x, const torch::Tensor& w) {
+  const int64_t K = w.size(1), rows = K > 0 ? x.numel() / K : 0;
+  const bool no_autograd = !torch::GradMode::is_enabled() || (!x.requires_grad() && !w.requires_grad());
+  if (!no_autograd || rows < 1 || rows > kDecodeGemvMaxRows || !x.device().is_cpu() ||
+      x.scalar_type() != torch::kFloat32 || w.scalar_type() != torch::kFloat32 || !w.is_contiguous())
+    return torch::linear(x, w);
+  const torch::Tensor xc = x.contiguous();
+  std::vector<int64_t> shape = x.sizes().vec();
+  shape.back() = w.size(0);
+  torch::Tensor y = torch::empty(shape, x.options());
+  decode_gemv(xc.data_ptr<float>(), rows, K, w.data_ptr<float>(), w.size(0), y.data_ptr<float>());
+  return y;
+}
 
 AdaptedLinear::AdaptedLinear(torch::Tensor weight) : weight_(std::move(weight)) {
   weight_.set_requires_grad(false);
@@ -26,7 +41,7 @@ void AdaptedLinear::add_lora(int64_t rank, double alpha, double dropout, torch::
 
 torch::Tensor AdaptedLinear::forward(const torch::Tensor& x) {
   const torch::Tensor& w = merged_.defined() ? merged_ : weight_;
-  torch::Tensor y = torch::linear(x, w.scalar_type() == x.scalar_type() ? w : w.to(x.scalar_type()));
+  torch::Tensor y = frozen_linear(x, w.scalar_type() == x.scalar_type() ? w : w.to(x.scalar_type()));
   if (!has_lora() || merged()) return y;
   torch::Tensor xl = x.to(lora_a_.scalar_type());
   if (dropout_ > 0 && is_training()) xl = torch::dropout(xl, dropout_, true);

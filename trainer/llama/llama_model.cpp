@@ -165,7 +165,7 @@ torch::Tensor LlamaModel::forward_hidden(const torch::Tensor& tokens, const torc
 torch::Tensor LlamaModel::lm_head(const torch::Tensor& hidden) {
   const torch::Tensor& w = head_.scalar_type() == hidden.scalar_type() ? head_ : head_.to(hidden.scalar_type());
   // float32 logits (float64 when computing in float64: keeps gradient checks exact)
-  return torch::linear(hidden, w).to(compute_ == torch::kFloat64 ? torch::kFloat64 : torch::kFloat32);
+  return frozen_linear(hidden, w).to(compute_ == torch::kFloat64 ? torch::kFloat64 : torch::kFloat32);
 }
 
 torch::Tensor LlamaModel::forward(const torch::Tensor& tokens, const torch::Tensor& lengths) {

@@ -27,6 +27,10 @@ namespace mg {
 // The seven projection names LoRA may target, in the order lora_parameters() lists them.
 const std::vector<std::string>& lora_target_names();
 
+// y = x W^T for a frozen W (out, in). A few CPU float32 rows outside autograd (decoding)
+// take decode_gemv, which streams W at memory speed; everything else is torch::linear.
+torch::Tensor frozen_linear(const torch::Tensor& x, const torch::Tensor& w);
+
 // A frozen projection y = x W^T with an optional LoRA branch
 // y += (alpha/r) * B(A(dropout(x))), evaluated in the LoRA dtype (PEFT's math).
 class AdaptedLinear : public torch::nn::Module {
@@ -73,6 +77,12 @@ class LlamaModel : public torch::nn::Module {
   // any (..., H) slice of them -> (..., V) float32: lets a loss chunk over T.
   torch::Tensor forward_hidden(const torch::Tensor& tokens, const torch::Tensor& lengths = {});
   torch::Tensor lm_head(const torch::Tensor& hidden);
+  // Sum over rows of -log softmax(lm_head(hidden))[target]: hidden (N,H) compute dtype,
+  // targets (N) int64 -> scalar float32 (float64 when computing in float64). Equal to
+  // cross_entropy(lm_head(hidden), targets, sum) without materialising the (N,V) logits:
+  // chunked (chunk_rows rows at a time; 0 = ~8 MB of logits), with the hidden-state
+  // gradient formed in the forward (head_loss.cpp).
+  torch::Tensor token_loss(const torch::Tensor& hidden, const torch::Tensor& targets, int64_t chunk_rows = 0);
 
   // Incremental decoding: appends tokens (B,t) at positions cache.lengths[b] + i and
   // returns their logits (B,t,V) float32. `counts` (B) int64 in [0,t]: how many of the t
