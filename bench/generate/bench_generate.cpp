@@ -18,6 +18,7 @@
 
 #include "trainer/generate/token_generator.h"
 #include "trainer/llama/llama_model.h"
+#include "trainer/runtime/cpu_caching_allocator.h"
 
 namespace mg {
 namespace {
@@ -75,6 +76,7 @@ double positions(int64_t p, int64_t n) { return double(n) * double(p) + double(n
 
 int main(int argc, char** argv) {
   using namespace mg;
+  install_cpu_caching_allocator();
   const Args a = parse(argc, argv);
   const fs::path dir = fs::temp_directory_path() / ("mg-bench-generate-" + std::to_string(::getpid()));
   LlamaConfig c;

@@ -1,9 +1,11 @@
 // bench/llama: LoRA fwd+bwd vs PyTorch eager (same config, same run), MFU against a
 // matmul peak measured here, KV-cache generation vs recomputing the prefix, and the
 // peak RSS of loading a ~1B-parameter bf16 checkpoint (measured in a child process).
-// Usage: llama_bench [--iters N] [--skip-rss] [--rss-layers L] [--gen-sample K]
-// (tmp files under $TMPDIR; --gen-sample K times every K-th recompute step only).
+// Usage: llama_bench [--iters N] [--skip-rss] [--rss-layers L] [--gen-sample K] [--profile F]
+// (tmp files under $TMPDIR; --gen-sample K times every K-th recompute step only;
+// --profile writes one training step as a chrome://tracing file).
 #include <spdlog/spdlog.h>
+#include <torch/csrc/autograd/profiler_legacy.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -82,7 +84,8 @@ double train_step_flops(const LlamaConfig& c, const LoraOptions& lo, int64_t B, 
   return 2 * tokens * (linear + lora + attn) + 2 * tokens * (linear + 2 * lora + 2 * attn);
 }
 
-double cpp_train_tokens_per_s(const std::string& dir, const LoraOptions& lo, int64_t B, int64_t T, int iters) {
+double cpp_train_tokens_per_s(const std::string& dir, const LoraOptions& lo, int64_t B, int64_t T, int iters,
+                              const std::string& profile) {
   ModelOptions mo;
   mo.compute_dtype = "float32";
   LoadedLlama m = load_llama(dir, mo, &lo);
@@ -99,6 +102,10 @@ double cpp_train_tokens_per_s(const std::string& dir, const LoraOptions& lo, int
     for (auto& p : m.model->parameters()) p.mutable_grad() = torch::Tensor();
   };
   step();
+  if (!profile.empty()) {  // one step as a chrome://tracing file, for finding where time goes
+    torch::autograd::profiler::RecordProfile guard(profile);
+    step();
+  }
   auto t0 = Clock::now();
   for (int i = 0; i < iters; ++i) step();
   return double(B * T * iters) / seconds_since(t0);
@@ -200,6 +207,7 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   int iters = 3, rss_layers = 16, gen_sample = 1;
   bool skip_rss = false;
+  std::string profile;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--load-rss" && i + 1 < argc) return load_rss_child(argv[i + 1]);
@@ -207,6 +215,7 @@ int main(int argc, char** argv) {
     else if (a == "--rss-layers" && i + 1 < argc) rss_layers = std::stoi(argv[++i]);
     else if (a == "--gen-sample" && i + 1 < argc) gen_sample = std::max(1, std::stoi(argv[++i]));
     else if (a == "--skip-rss") skip_rss = true;
+    else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
   }
   const fs::path tmp = fs::temp_directory_path() / ("mg_llama_bench_" + std::to_string(getpid()));
   const LlamaConfig c = train_config();
@@ -217,7 +226,7 @@ int main(int argc, char** argv) {
   std::printf("threads %d; d512 / 8 layers / 32k vocab / seq 256 / micro-batch 4 / LoRA r 64 on q,v\n",
               torch::get_num_threads());
   const double peak = matmul_peak_flops();
-  const double ours = cpp_train_tokens_per_s((tmp / "d512").string(), lo, B, T, iters);
+  const double ours = cpp_train_tokens_per_s((tmp / "d512").string(), lo, B, T, iters, profile);
   const double eager = eager_train_tokens_per_s(user_environment(), c, lo, B, T, iters);
   const double tuned = eager_train_tokens_per_s(tuned_environment(), c, lo, B, T, iters);
   const double mfu = ours * train_step_flops(c, lo, B, T) / double(B * T) / peak;

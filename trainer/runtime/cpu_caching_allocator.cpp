@@ -5,6 +5,7 @@
 #include <c10/core/CPUAllocator.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -24,6 +25,8 @@ class CachingCpuAllocator final : public c10::Allocator {
   CachingCpuAllocator() {
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
     limit_ = pages > 0 && page > 0 ? uint64_t(pages) * uint64_t(page) / 4 : uint64_t(4) << 30;
+    // Ranks started by mpirun on one node share its memory.
+    if (const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE")) limit_ /= std::max(1L, std::atol(local));
     if (const char* mb = std::getenv("MG_CPU_CACHE_MB")) limit_ = std::strtoull(mb, nullptr, 10) << 20;
   }
 
