@@ -25,8 +25,12 @@ class CachingCpuAllocator final : public c10::Allocator {
   CachingCpuAllocator() {
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
     limit_ = pages > 0 && page > 0 ? uint64_t(pages) * uint64_t(page) / 4 : uint64_t(4) << 30;
-    // Ranks started by mpirun on one node share its memory.
-    if (const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE")) limit_ /= std::max(1L, std::atol(local));
+    // Ranks started on one node (mpirun, or srun) share its memory.
+    for (const char* var : {"OMPI_COMM_WORLD_LOCAL_SIZE", "SLURM_NTASKS_PER_NODE"})
+      if (const char* local = std::getenv(var)) {
+        limit_ /= uint64_t(std::max(1L, std::atol(local)));
+        break;
+      }
     if (const char* mb = std::getenv("MG_CPU_CACHE_MB")) limit_ = std::strtoull(mb, nullptr, 10) << 20;
   }
 

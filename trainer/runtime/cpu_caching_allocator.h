@@ -10,7 +10,7 @@
 // straight to the system allocator, which already caches them well.
 //
 // The cache holds at most `limit` free bytes (default a quarter of physical memory,
-// divided among the node's mpirun ranks; MG_CPU_CACHE_MB overrides); beyond it the
+// divided among the node's mpirun or srun ranks; MG_CPU_CACHE_MB overrides); beyond it the
 // largest free blocks go back to the system.
 // MG_CPU_ALLOCATOR=system keeps libtorch's default allocator.
 #include <cstddef>
