@@ -4,6 +4,7 @@
 # shared precompiled <torch/torch.h>, which an executable's -fPIE would not reuse).
 set(dir ${CMAKE_CURRENT_SOURCE_DIR})
 add_library(trainer_vqvae_test_objs OBJECT ${dir}/test_vqvae_model.cpp ${dir}/test_vqvae_io.cpp
+            ${dir}/winograd_conv1d_test.cpp
             ${dir}/vqvae_test_util.cpp)
 target_link_libraries(trainer_vqvae_test_objs PUBLIC mg_trainer_vqvae mg_test_common GTest::gtest
                       PRIVATE mg_warnings)

@@ -2,6 +2,8 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include "trainer/vqvae/winograd_conv1d.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,10 +11,45 @@ namespace mg {
 namespace nn = torch::nn;
 
 namespace {
-nn::Conv1d conv(int in, int out, int k, int stride = 1, int pad = 0, int dilation = 1) {
-  return nn::Conv1d(nn::Conv1dOptions(in, out, k).stride(stride).padding(pad).dilation(dilation));
+VqConv1d conv(int in, int out, int k, int stride = 1, int pad = 0, int dilation = 1) {
+  return VqConv1d(in, out, k, stride, pad, dilation);
 }
 }  // namespace
+
+VqConv1dImpl::VqConv1dImpl(int in, int out, int k, int s, int p, int d)
+    : Conv1dImpl(nn::Conv1dOptions(in, out, k).stride(s).padding(p).dilation(d)),
+      kernel(k), stride(s), pad(p), dilation(d) {}
+
+bool VqConv1dImpl::uses_winograd() const {
+  return winograd && kernel == 3 && stride == 1 && pad == dilation && is_training() &&
+         torch::GradMode::is_enabled() && weight.device().is_cpu();
+}
+
+torch::Tensor VqConv1dImpl::forward(const torch::Tensor& x) {
+  if (uses_winograd()) return winograd_conv1d(x, weight, bias, dilation);
+  return Conv1dImpl::forward(x);
+}
+
+torch::Tensor VqConv1dImpl::forward_upsampled(const torch::Tensor& x) {
+  if (uses_winograd()) return winograd_conv1d(x, weight, bias, dilation, /*upsample2=*/true);
+  return Conv1dImpl::forward(x.repeat_interleave(2, -1));
+}
+
+torch::Tensor UpStackImpl::forward(torch::Tensor x) {
+  auto* up = ptr(1)->as<nn::UpsampleImpl>();
+  auto* cv = ptr(2)->as<VqConv1dImpl>();
+  const auto& sf = up->options.scale_factor();
+  if (cv && cv->uses_winograd() && sf && sf->size() == 1 && (*sf)[0] == 2.0) {
+    x = ptr(0)->as<Resnet1DImpl>()->forward(x);
+    return cv->forward_upsampled(x);
+  }
+  return SequentialImpl::forward(x);
+}
+
+void set_winograd(Vqvae& model, bool on) {
+  for (const auto& m : model->modules())
+    if (auto* c = m->as<VqConv1dImpl>()) c->winograd = on;
+}
 
 uint64_t mix_seed(uint64_t seed, uint64_t stream) {
   // splitmix64 of the pair: distinct, well-spread seeds for each (seed, stream).
@@ -60,7 +97,7 @@ VqDecoderImpl::VqDecoderImpl(int feature_dim, const VqvaeModelOptions& o) {
   model->push_back(conv(o.code_dim, o.width, 3, 1, 1));             // 0
   model->push_back(nn::ReLU());                                     // 1
   for (int i = 0; i < o.down_t; ++i) {                              // 2 .. 1+down_t
-    ConvStack up;
+    UpStack up;
     up->push_back(Resnet1D(o.width, o.depth, o.dilation_growth, o.reverse_dilation));
     up->push_back(nn::Upsample(nn::UpsampleOptions()
                                    .scale_factor(std::vector<double>{double(o.stride_t)})

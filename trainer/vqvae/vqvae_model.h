@@ -16,12 +16,28 @@
 
 namespace mg {
 
+// A torch::nn::Conv1d (same `weight` / `bias` parameters and names) whose forward, in
+// training with grad mode on, runs kernel-3 / stride-1 / padding = dilation
+// convolutions through winograd_conv1d (2x fewer multiplications, see
+// winograd_conv1d.h). Every other case — eval, no-grad (tokenize, decode, validation),
+// other shapes, or `winograd` off — is torch::conv1d, unchanged.
+struct VqConv1dImpl : torch::nn::Conv1dImpl {
+  VqConv1dImpl(int in, int out, int k, int stride = 1, int pad = 0, int dilation = 1);
+  torch::Tensor forward(const torch::Tensor& x);
+  // forward(nearest x2 upsample of x); the Winograd path fuses the upsample.
+  torch::Tensor forward_upsampled(const torch::Tensor& x);
+  bool uses_winograd() const;  // the next forward takes the Winograd path
+  int kernel, stride, pad, dilation;
+  bool winograd = true;
+};
+TORCH_MODULE(VqConv1d);
+
 // y = x + conv2(relu(conv1(relu(x)))); conv1 k3 with dilation d and padding d, conv2 k1.
 struct ResConv1DBlockImpl : torch::nn::Module {
   ResConv1DBlockImpl(int width, int dilation);
   torch::Tensor forward(const torch::Tensor& x);  // (N, W, T) -> (N, W, T)
-  torch::nn::Conv1d conv1{nullptr};  // weight (W, W, 3), bias (W)
-  torch::nn::Conv1d conv2{nullptr};  // weight (W, W, 1), bias (W)
+  VqConv1d conv1{nullptr};  // weight (W, W, 3), bias (W)
+  VqConv1d conv2{nullptr};  // weight (W, W, 1), bias (W)
 };
 TORCH_MODULE(ResConv1DBlock);
 
@@ -40,6 +56,14 @@ struct ConvStackImpl : torch::nn::SequentialImpl {
   torch::Tensor forward(torch::Tensor x) { return SequentialImpl::forward(x); }
 };
 TORCH_MODULE(ConvStack);
+
+// The decoder's up block [0 Resnet1D, 1 Upsample x2 nearest, 2 VqConv1d k3]; when the
+// conv takes the Winograd path the upsample is fused into it.
+struct UpStackImpl : torch::nn::SequentialImpl {
+  using SequentialImpl::SequentialImpl;
+  torch::Tensor forward(torch::Tensor x);
+};
+TORCH_MODULE(UpStack);
 
 struct VqEncoderImpl : torch::nn::Module {
   VqEncoderImpl(int feature_dim, const VqvaeModelOptions& o);
@@ -106,6 +130,9 @@ struct VqvaeImpl : torch::nn::Module {
   Quantizer quantizer{nullptr};
 };
 TORCH_MODULE(Vqvae);
+
+// Winograd convolutions in training on (the default) or off (torch::conv1d everywhere).
+void set_winograd(Vqvae& model, bool on);
 
 // A well-mixed seed for random stream `stream` of `seed` (splitmix64).
 uint64_t mix_seed(uint64_t seed, uint64_t stream);
