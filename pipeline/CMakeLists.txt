@@ -23,8 +23,14 @@ target_link_libraries(mg_pipeline PUBLIC yaml-cpp spdlog::spdlog mg_dataprep_cor
                       mg_trainer_base_lm mg_trainer_generate mg_trainer_evaluate
                       PRIVATE mg_warnings)
 
-add_executable(motiongpt ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cpp
-               ${CMAKE_CURRENT_SOURCE_DIR}/cli/blas_check.cpp)
-target_link_libraries(motiongpt PRIVATE mg_pipeline mg_warnings ${CMAKE_DL_LIBS})
-mg_link_runtime(motiongpt)
+# `motiongpt` is a small launcher (cli/launcher.cpp) that sets the OpenMP environment and
+# then dlopens the program proper, libmotiongpt_cli.so, from its own folder.
+add_library(motiongpt_cli SHARED ${CMAKE_CURRENT_SOURCE_DIR}/cli/entry.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cpp
+            ${CMAKE_CURRENT_SOURCE_DIR}/cli/blas_check.cpp)
+target_link_libraries(motiongpt_cli PRIVATE mg_pipeline mg_trainer_runtime mg_warnings ${CMAKE_DL_LIBS})
+set_target_properties(motiongpt_cli PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(motiongpt ${CMAKE_CURRENT_SOURCE_DIR}/cli/launcher.cpp)
+target_link_libraries(motiongpt PRIVATE mg_omp_defaults mg_warnings ${CMAKE_DL_LIBS})
 set_target_properties(motiongpt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_dependencies(motiongpt motiongpt_cli)

@@ -1,11 +1,12 @@
 // bench/llama: LoRA fwd+bwd vs PyTorch eager (same config, same run), MFU against a
 // matmul peak measured here, KV-cache generation vs recomputing the prefix, and the
 // peak RSS of loading a ~1B-parameter bf16 checkpoint (measured in a child process).
-// Usage: llama_bench [--iters N] [--skip-rss] [--rss-layers L] [--gen-sample K] [--profile F]
+// Usage: llama_bench [--threads N] [--iters N] [--skip-rss] [--rss-layers L] [--gen-sample K] [--profile F]
 // (tmp files under $TMPDIR; --gen-sample K times every K-th recompute step only;
 // --profile writes one training step as a chrome://tracing file).
 #include <spdlog/spdlog.h>
 #include <torch/csrc/autograd/profiler_legacy.h>
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -15,9 +16,12 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <thread>
 
+#include "bench/common/baseline_env.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/runtime/cpu_caching_allocator.h"
+#include "trainer/runtime/omp_defaults/omp_defaults.h"
 
 namespace mg {
 namespace {
@@ -52,16 +56,27 @@ double matmul_peak_flops() {
   return best;
 }
 
-// The eager baseline runs twice: in the user's environment (what a PyTorch user gets),
-// and with the environment equivalents of this project's runtime (trainer/runtime/:
-// OMP_WAIT_POLICY=PASSIVE, and glibc kept from returning large blocks to the kernel in
-// place of the caching allocator), so the table separates runtime from kernel gains.
-std::string user_environment() {
-  const char* d = std::getenv("MG_OMP_WAIT_POLICY_DEFAULTED");
-  return d && std::string(d) == "1" ? "env -u OMP_WAIT_POLICY -u MG_OMP_WAIT_POLICY_DEFAULTED " : "";
-}
-const char* tuned_environment() {
-  return "env OMP_WAIT_POLICY=PASSIVE MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=68719476736 ";
+// The same product through oneDNN's sgemm when libtorch has loaded libdnnl (0 if not):
+// on AVX-512 machines its kernels outrun Debian's OpenBLAS, which runs AVX2 code, so the
+// MFU is also reported against this higher peak.
+double dnnl_peak_flops() {
+  using sgemm_fn = int (*)(char, char, int64_t, int64_t, int64_t, float, const float*, int64_t, const float*,
+                           int64_t, float, float*, int64_t);
+  const auto sgemm = reinterpret_cast<sgemm_fn>(dlsym(RTLD_DEFAULT, "dnnl_sgemm"));
+  if (!sgemm) return 0;
+  const int64_t n = 2048;
+  torch::Tensor a = torch::randn({n, n}), b = torch::randn({n, n}), c = torch::empty({n, n});
+  auto run = [&] {
+    return sgemm('N', 'N', n, n, n, 1.0f, a.data_ptr<float>(), n, b.data_ptr<float>(), n, 0.0f, c.data_ptr<float>(), n);
+  };
+  if (run() != 0) return 0;
+  double best = 0;
+  for (int i = 0; i < 5; ++i) {
+    auto t0 = Clock::now();
+    run();
+    best = std::max(best, 2.0 * n * n * n / seconds_since(t0));
+  }
+  return best;
 }
 
 LlamaConfig train_config() {
@@ -202,10 +217,13 @@ std::string num(double v, const char* unit) {
 
 int main(int argc, char** argv) {
   using namespace mg;
+  reexec_with_omp_defaults(argv);  // before libgomp's threads matter: see omp_defaults.h
   install_cpu_caching_allocator();
   spdlog::set_level(spdlog::level::warn);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  int iters = 3, rss_layers = 16, gen_sample = 1;
+  // libtorch's default thread count follows cpuinfo's core count, which some VMs report
+  // as half the CPUs; default to every CPU this process may run on (both runs get it).
+  int iters = 3, rss_layers = 16, gen_sample = 1, threads = int(std::thread::hardware_concurrency());
   bool skip_rss = false;
   std::string profile;
   for (int i = 1; i < argc; ++i) {
@@ -215,8 +233,10 @@ int main(int argc, char** argv) {
     else if (a == "--rss-layers" && i + 1 < argc) rss_layers = std::stoi(argv[++i]);
     else if (a == "--gen-sample" && i + 1 < argc) gen_sample = std::max(1, std::stoi(argv[++i]));
     else if (a == "--skip-rss") skip_rss = true;
+    else if (a == "--threads" && i + 1 < argc) threads = std::stoi(argv[++i]);
     else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
   }
+  torch::set_num_threads(std::max(1, threads));
   const fs::path tmp = fs::temp_directory_path() / ("mg_llama_bench_" + std::to_string(getpid()));
   const LlamaConfig c = train_config();
   write_random_llama((tmp / "d512").string(), c, 1, DType::F32);
@@ -225,20 +245,24 @@ int main(int argc, char** argv) {
   const int64_t B = 4, T = 256;
   std::printf("threads %d; d512 / 8 layers / 32k vocab / seq 256 / micro-batch 4 / LoRA r 64 on q,v\n",
               torch::get_num_threads());
-  const double peak = matmul_peak_flops();
+  const double peak = matmul_peak_flops(), dnnl_peak = dnnl_peak_flops();
   const double ours = cpp_train_tokens_per_s((tmp / "d512").string(), lo, B, T, iters, profile);
-  const double eager = eager_train_tokens_per_s(user_environment(), c, lo, B, T, iters);
-  const double tuned = eager_train_tokens_per_s(tuned_environment(), c, lo, B, T, iters);
+  std::printf("ours %.1f tok/s\n", ours);
+  const double eager = eager_train_tokens_per_s(bench::user_environment(), c, lo, B, T, iters);
+  const double tuned = eager_train_tokens_per_s(bench::runtime_environment(), c, lo, B, T, iters);
   const double mfu = ours * train_step_flops(c, lo, B, T) / double(B * T) / peak;
   const double eager_mfu = eager * train_step_flops(c, lo, B, T) / double(B * T) / peak;
   auto [cached, recompute] = generation_tokens_per_s((tmp / "d512").string(), 16, 200, gen_sample);
   std::printf("\n%-44s %16s %16s %9s  %s\n", "benchmark", "ours", "baseline", "ratio", "target");
   print_row("LoRA fwd+bwd tokens/s (vs PyTorch eager)", num(ours, "tok/s"), num(eager, "tok/s"),
             eager > 0 ? ours / eager : 0, ">= 1.5x");
-  print_row("  (vs eager with this runtime's environment)", num(ours, "tok/s"), num(tuned, "tok/s"),
+  print_row("  (vs eager in the runtime's environment)", num(ours, "tok/s"), num(tuned, "tok/s"),
             tuned > 0 ? ours / tuned : 0, "");
-  print_row("MFU vs fp32 matmul peak " + num(peak / 1e9, "GFLOP/s"), num(100 * mfu, "%"), num(100 * eager_mfu, "%"),
+  print_row("MFU vs torch::mm peak " + num(peak / 1e9, "GFLOP/s"), num(100 * mfu, "%"), num(100 * eager_mfu, "%"),
             mfu, ">= 0.6");
+  if (dnnl_peak > 0)
+    print_row("MFU vs oneDNN sgemm peak " + num(dnnl_peak / 1e9, "GFLOP/s"), num(100 * mfu * peak / dnnl_peak, "%"),
+              num(100 * eager_mfu * peak / dnnl_peak, "%"), mfu * peak / dnnl_peak, "");
   if (gen_sample > 1) std::printf("(recompute timed on every %d-th step, scaled)\n", gen_sample);
   print_row("generation 200 tokens: KV cache vs recompute", num(cached, "tok/s"), num(recompute, "tok/s"),
             cached / recompute, ">= 10x");

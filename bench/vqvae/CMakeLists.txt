@@ -7,3 +7,4 @@ target_compile_definitions(bench_vqvae_objs PRIVATE MOTIONGPT_SOURCE_DIR="${CMAK
 mg_use_torch(bench_vqvae_objs)
 add_executable(bench_vqvae $<TARGET_OBJECTS:bench_vqvae_objs>)
 target_link_libraries(bench_vqvae PRIVATE mg_trainer_vqvae)
+mg_link_runtime(bench_vqvae)

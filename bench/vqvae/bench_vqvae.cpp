@@ -7,8 +7,10 @@
 // twice: with the Winograd k3 convolutions (the default, trainer/vqvae/winograd_conv1d.h)
 // and with torch::conv1d everywhere; the FLOPs of both algorithms are printed. The
 // Winograd path allocates ~20 MB of transform buffers per layer per step, so it only pays
-// off under the caching CPU allocator (trainer/runtime; `motiongpt` installs it): with
-// glibc's allocator every step page-faults those buffers in again and it is slower.
+// off under the caching CPU allocator (trainer/runtime; this program and `motiongpt`
+// install it): with glibc's allocator every step page-faults those buffers in again.
+// The eager baseline runs in the user's environment and in the runtime's
+// (bench/common/baseline_env.h).
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -17,6 +19,9 @@
 #include <map>
 #include <string>
 
+#include "bench/common/baseline_env.h"
+#include "trainer/runtime/cpu_caching_allocator.h"
+#include "trainer/runtime/omp_defaults/omp_defaults.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/vqvae/vqvae_train_state.h"
 #include "trainer/vqvae/winograd_conv1d.h"
@@ -29,9 +34,9 @@ double seconds_since(clock_type::time_point t0) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
 }
 
-std::map<std::string, double> run_python(const std::string& python, int threads, int batch,
+std::map<std::string, double> run_python(const std::string& env, const std::string& python, int threads, int batch,
                                          int window, int steps, int clips, int clip_len) {
-  const std::string cmd = python + " " MOTIONGPT_SOURCE_DIR "/bench/vqvae/torch_baseline.py " +
+  const std::string cmd = env + python + " " MOTIONGPT_SOURCE_DIR "/bench/vqvae/torch_baseline.py " +
                           std::to_string(threads) + " " + std::to_string(batch) + " " +
                           std::to_string(window) + " " + std::to_string(steps) + " " +
                           std::to_string(clips) + " " + std::to_string(clip_len);
@@ -100,6 +105,8 @@ StepFlops step_flops(const mg::VqvaeModelOptions& o, int feat, int64_t n, int64_
 }  // namespace
 
 int main(int argc, char** argv) {
+  mg::reexec_with_omp_defaults(argv);  // before libgomp's threads matter: see omp_defaults.h
+  mg::install_cpu_caching_allocator();
   std::map<std::string, std::string> a = {{"threads", "2"}, {"steps", "3"}, {"batch", "32"},
                                           {"window", "64"}, {"clips", "20"}, {"clip-len", "196"},
                                           {"device", "cpu"}, {"python", "/usr/bin/python3"}};
@@ -162,20 +169,29 @@ int main(int argc, char** argv) {
   for (int c = 0; c < clips; ++c) model->encode(clip).to(torch::kCPU);
   const double tok_rate = clips / seconds_since(t0);
 
-  auto py = dev.is_cuda() ? std::map<std::string, double>{}
-                          : run_python(a["python"], threads, batch, window, steps, clips, clip_len);
+  using Rates = std::map<std::string, double>;
+  const Rates py = dev.is_cuda() ? Rates{}
+                                 : run_python(mg::bench::user_environment(), a["python"], threads, batch,
+                                              window, steps, clips, clip_len);
+  const Rates py_rt = dev.is_cuda() ? Rates{}
+                                    : run_python(mg::bench::runtime_environment(), a["python"], threads,
+                                                 batch, window, steps, clips, clip_len);
   const StepFlops fl = step_flops(mg::VqvaeModelOptions{}, 263, batch, window);
   std::printf("VQ-VAE paper size (19.4M params), %s, %d threads, batch %d x %d frames, %d steps\n",
               a["device"].c_str(), threads, batch, window, steps);
   std::printf("%-34s %14s %14s %8s\n", "measure", "libtorch C++", "PyTorch eager", "ratio");
-  auto row = [&](const char* name, double ours, const char* key) {
-    const double base = py.count(key) ? py[key] : 0.0;
+  auto row = [&](const char* name, double ours, const char* key, const Rates& baseline = {}) {
+    const Rates& b = baseline.empty() ? py : baseline;
+    const double base = b.count(key) ? b.at(key) : 0.0;
     std::printf("%-34s %14.2f %14.2f %8s\n", name, ours, base,
                 base > 0 ? (std::to_string(ours / base).substr(0, 5) + "x").c_str() : "n/a");
   };
   row("train windows/s (Winograd k3)", train_rate_wino, "train_windows_per_s");
   row("train windows/s (torch::conv1d)", train_rate_direct, "train_windows_per_s");
   row("tokenize clips/s (196 fr.)", tok_rate, "tokenize_clips_per_s");
+  std::printf("eager in the runtime's environment:\n");
+  row("  train windows/s (Winograd k3)", train_rate_wino, "train_windows_per_s", py_rt);
+  row("  tokenize clips/s (196 fr.)", tok_rate, "tokenize_clips_per_s", py_rt);
   std::printf("step ms (forward / backward / AdamW): Winograd %.1f / %.1f / %.1f, "
               "torch::conv1d %.1f / %.1f / %.1f\n",
               ph_wino[0], ph_wino[1], ph_wino[2], ph_direct[0], ph_direct[1], ph_direct[2]);

@@ -81,14 +81,17 @@ TEST_F(CachingTest, ThreadsAllocateAndFreeConcurrently) {
   EXPECT_EQ(cpu_cache_stats().live_bytes, live0) << "every block handed out came back";
 }
 
-// libgomp reads OMP_WAIT_POLICY in its constructor; OMP_DISPLAY_ENV makes it print what
-// it read, so this checks the order of constructors in the real executable.
-TEST(OmpDefaults, ExecutablesDefaultToPassiveAndKeepTheUsersChoice) {
+// libgomp reads OMP_WAIT_POLICY when it is loaded; OMP_DISPLAY_ENV=VERBOSE makes it print
+// the spin count it derived (0 for PASSIVE, 300000 when no policy was given, 3e10 for
+// ACTIVE), so this checks that the launcher set the policy before libgomp started.
+TEST(OmpDefaults, LauncherDefaultsToPassiveAndKeepsTheUsersChoice) {
   const std::string bin = motiongpt_bin();
-  CommandResult d = run_command("env -u OMP_WAIT_POLICY OMP_DISPLAY_ENV=TRUE " + bin + " --help");
-  EXPECT_NE(d.output.find("OMP_WAIT_POLICY = 'PASSIVE'"), std::string::npos) << d.output;
-  CommandResult u = run_command("env OMP_WAIT_POLICY=ACTIVE OMP_DISPLAY_ENV=TRUE " + bin + " --help");
+  CommandResult d = run_command("env -u OMP_WAIT_POLICY OMP_DISPLAY_ENV=VERBOSE " + bin + " --help");
+  EXPECT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_NE(d.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << d.output;
+  CommandResult u = run_command("env OMP_WAIT_POLICY=ACTIVE OMP_DISPLAY_ENV=VERBOSE " + bin + " --help");
   EXPECT_NE(u.output.find("OMP_WAIT_POLICY = 'ACTIVE'"), std::string::npos) << u.output;
+  EXPECT_EQ(u.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << u.output;
 }
 
 }  // namespace

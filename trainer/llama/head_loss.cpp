@@ -14,8 +14,9 @@ namespace {
 using torch::autograd::AutogradContext;
 using torch::autograd::variable_list;
 
-// Default rows per chunk: ~8 MB of float32 logits, so a chunk stays in the last-level cache.
-int64_t default_chunk_rows(int64_t vocab) { return std::max<int64_t>(16, (int64_t(2) << 20) / vocab); }
+// Default rows per chunk: ~32 MB of float32 logits (262 rows of a 32k vocabulary). Fewer
+// rows make the two head GEMMs inefficient (64 rows: 141 vs 196 GFLOP/s on the test machine).
+int64_t default_chunk_rows(int64_t vocab) { return std::max<int64_t>(16, (int64_t(8) << 20) / vocab); }
 
 struct HeadLoss : torch::autograd::Function<HeadLoss> {
   // hidden (N,H) compute dtype; head (V,H) any float dtype; targets (N) int64.

@@ -128,14 +128,15 @@ torch::Tensor LlamaModel::block(int64_t l, const torch::Tensor& x, const torch::
     k = cache->k[l].narrow(2, 0, S);
     v = cache->v[l].narrow(2, 0, S);
   }
-  // Grouped-query attention without copying K/V: query heads viewed as (kv head, group
-  // member), so query head h uses KV head h / g, as HF's repeat_kv.
-  const int64_t g = nH / nKV;
-  torch::Tensor qg = q.reshape({B, nKV, g, T, hd});
-  torch::Tensor scores = torch::matmul(qg, k.unsqueeze(2).transpose(-1, -2)).mul(1.0 / std::sqrt(double(hd)));
-  scores = scores + mask;                                                      // (B,nKV,g,T,S)
+  // Grouped-query attention without copying K/V: the g query heads of a KV head are
+  // stacked along the rows, (B, nKV, g*T, hd), so query head h uses KV head h / g as HF's
+  // repeat_kv, and each product is one 4-D batched matmul (B*nKV matrices).
+  const int64_t g = nH / nKV, S = k.size(2);
+  torch::Tensor qg = q.reshape({B, nKV, g * T, hd});
+  torch::Tensor scores = torch::matmul(qg, k.transpose(-1, -2)).mul(1.0 / std::sqrt(double(hd)));
+  scores = scores.view({B, nKV, g, T, S}) + mask;                              // (B,nKV,g,T,S)
   torch::Tensor p = torch::softmax(scores, -1, wide_type(compute_)).to(compute_);
-  torch::Tensor att = torch::matmul(p, v.unsqueeze(2)).reshape({B, nH, T, hd});  // (B,nH,T,hd)
+  torch::Tensor att = torch::matmul(p.view({B, nKV, g * T, S}), v).view({B, nH, T, hd});  // (B,nH,T,hd)
   torch::Tensor o = L.proj["o_proj"]->forward(att.transpose(1, 2).reshape({B, T, nH * hd}));
   torch::Tensor x1 = x + o;
   torch::Tensor h2 = rms_norm(x1, L.post_norm);

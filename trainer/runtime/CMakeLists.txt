@@ -1,12 +1,11 @@
-# Process-wide runtime for the project's executables: the caching CPU allocator
-# (installed by main) and the OpenMP wait-policy default (omp_defaults/).
+# Process-wide runtime for the project's executables: the caching CPU allocator and the
+# OpenMP wait-policy default (omp_defaults/, a separate library the launcher can link
+# without libtorch).
 mg_component(trainer_runtime DEPS ${TORCH_LIBRARIES})
 add_subdirectory(omp_defaults)
 
-# Every executable that trains or generates: links the allocator, then libgomp and
-# mg_omp_defaults in that order and unconditionally, so that the loader runs
-# mg_omp_defaults' constructor before libgomp's.
+# Executables that link libtorch directly (benchmarks): main() calls
+# reexec_with_omp_defaults(argv) first, then install_cpu_caching_allocator().
 function(mg_link_runtime target)
-  target_link_libraries(${target} PRIVATE mg_trainer_runtime -Wl,--no-as-needed ${MG_GOMP_LIB}
-                        mg_omp_defaults -Wl,--as-needed)
+  target_link_libraries(${target} PRIVATE mg_trainer_runtime mg_omp_defaults)
 endfunction()

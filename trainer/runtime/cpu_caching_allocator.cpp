@@ -3,6 +3,7 @@
 
 #include <c10/core/Allocator.h>
 #include <c10/core/CPUAllocator.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +20,7 @@ namespace {
 constexpr std::size_t kAlign = 64;             // libtorch's CPU alignment (gAlignment)
 constexpr std::size_t kHeader = kAlign;        // class size stored in front of the data
 constexpr std::size_t kMinCached = 64 * 1024;  // below this glibc's bins do well already
+constexpr std::size_t kHugePage = 2 * 1024 * 1024;
 
 class CachingCpuAllocator final : public c10::Allocator {
  public:
@@ -81,11 +83,16 @@ class CachingCpuAllocator final : public c10::Allocator {
       ++stats_.misses;
       stats_.live_bytes += cls;
     }
+    // Large blocks start on a huge-page boundary and ask for transparent huge pages
+    // (THP is often in "madvise" mode): one fault per 2 MiB, and fewer TLB misses.
+    const bool huge = cls >= kHugePage;
+    const std::size_t align = huge ? kHugePage : kAlign;
     void* base = nullptr;
-    if (posix_memalign(&base, kAlign, cls + kHeader) != 0) {
+    if (posix_memalign(&base, align, cls + kHeader) != 0) {
       release_all();  // a full cache may be what stands in the way
-      if (posix_memalign(&base, kAlign, cls + kHeader) != 0) throw std::bad_alloc();
+      if (posix_memalign(&base, align, cls + kHeader) != 0) throw std::bad_alloc();
     }
+    if (huge) madvise(base, (cls + kHeader) / kHugePage * kHugePage, MADV_HUGEPAGE);
     void* p = static_cast<char*>(base) + kHeader;
     size_of(p) = cls;
     return p;
