@@ -215,6 +215,7 @@ VqvaeTrainResult train_vqvae(const VqvaeTrainJob& job) {
   Vqvae model(d.m.feature_dim, job.opts.model);
   model->to(dev);
   model->train();
+  set_winograd(model, t.conv_algorithm == "winograd");
   std::vector<std::pair<std::string, torch::Tensor>> params;
   for (const auto& p : model->named_parameters()) params.emplace_back("vqvae." + p.key(), p.value());
   AdamW opt(params, t.beta1, t.beta2, t.eps, t.weight_decay);
