@@ -52,6 +52,9 @@ TEST(Config, OutOfRangeAndChoice) {
   e = error_of("data:\n  source: mocap\n");
   EXPECT_NE(e.find("data.source"), std::string::npos) << e;
   EXPECT_NE(e.find("humanml3d"), std::string::npos) << e;
+  e = error_of("vqvae:\n  train:\n    conv_algorithm: fft\n");
+  EXPECT_NE(e.find("vqvae.train.conv_algorithm"), std::string::npos) << e;
+  EXPECT_NE(e.find("winograd"), std::string::npos) << e;
 }
 
 TEST(Config, InvalidYamlNamesLine) {
