@@ -18,8 +18,7 @@
 
 #include "trainer/generate/token_generator.h"
 #include "trainer/llama/llama_model.h"
-#include "trainer/runtime/cpu_caching_allocator.h"
-#include "trainer/runtime/omp_defaults/omp_defaults.h"
+#include "trainer/runtime/start_runtime.h"
 
 namespace mg {
 namespace {
@@ -77,8 +76,7 @@ double positions(int64_t p, int64_t n) { return double(n) * double(p) + double(n
 
 int main(int argc, char** argv) {
   using namespace mg;
-  reexec_with_omp_defaults(argv);  // before libgomp's threads matter: see omp_defaults.h
-  install_cpu_caching_allocator();
+  start_runtime(argv);
   const Args a = parse(argc, argv);
   const fs::path dir = fs::temp_directory_path() / ("mg-bench-generate-" + std::to_string(::getpid()));
   LlamaConfig c;

@@ -20,8 +20,7 @@
 
 #include "bench/common/baseline_env.h"
 #include "trainer/llama/llama_model.h"
-#include "trainer/runtime/cpu_caching_allocator.h"
-#include "trainer/runtime/omp_defaults/omp_defaults.h"
+#include "trainer/runtime/start_runtime.h"
 
 namespace mg {
 namespace {
@@ -217,8 +216,7 @@ std::string num(double v, const char* unit) {
 
 int main(int argc, char** argv) {
   using namespace mg;
-  reexec_with_omp_defaults(argv);  // before libgomp's threads matter: see omp_defaults.h
-  install_cpu_caching_allocator();
+  start_runtime(argv);
   spdlog::set_level(spdlog::level::warn);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   // libtorch's default thread count follows cpuinfo's core count, which some VMs report
@@ -247,7 +245,6 @@ int main(int argc, char** argv) {
               torch::get_num_threads());
   const double peak = matmul_peak_flops(), dnnl_peak = dnnl_peak_flops();
   const double ours = cpp_train_tokens_per_s((tmp / "d512").string(), lo, B, T, iters, profile);
-  std::printf("ours %.1f tok/s\n", ours);
   const double eager = eager_train_tokens_per_s(bench::user_environment(), c, lo, B, T, iters);
   const double tuned = eager_train_tokens_per_s(bench::runtime_environment(), c, lo, B, T, iters);
   const double mfu = ours * train_step_flops(c, lo, B, T) / double(B * T) / peak;

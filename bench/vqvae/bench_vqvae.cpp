@@ -20,8 +20,7 @@
 #include <string>
 
 #include "bench/common/baseline_env.h"
-#include "trainer/runtime/cpu_caching_allocator.h"
-#include "trainer/runtime/omp_defaults/omp_defaults.h"
+#include "trainer/runtime/start_runtime.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/vqvae/vqvae_train_state.h"
 #include "trainer/vqvae/winograd_conv1d.h"
@@ -105,8 +104,7 @@ StepFlops step_flops(const mg::VqvaeModelOptions& o, int feat, int64_t n, int64_
 }  // namespace
 
 int main(int argc, char** argv) {
-  mg::reexec_with_omp_defaults(argv);  // before libgomp's threads matter: see omp_defaults.h
-  mg::install_cpu_caching_allocator();
+  mg::start_runtime(argv);
   std::map<std::string, std::string> a = {{"threads", "2"}, {"steps", "3"}, {"batch", "32"},
                                           {"window", "64"}, {"clips", "20"}, {"clip-len", "196"},
                                           {"device", "cpu"}, {"python", "/usr/bin/python3"}};
