@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -33,7 +34,12 @@ class CachingCpuAllocator final : public c10::Allocator {
         limit_ /= uint64_t(std::max(1L, std::atol(local)));
         break;
       }
-    if (const char* mb = std::getenv("MG_CPU_CACHE_MB")) limit_ = std::strtoull(mb, nullptr, 10) << 20;
+    if (const char* mb = std::getenv("MG_CPU_CACHE_MB")) {
+      char* end = nullptr;
+      const unsigned long long v = std::strtoull(mb, &end, 10);
+      if (end != mb && *end == '\0') limit_ = uint64_t(v) << 20;
+      else std::fprintf(stderr, "warning: MG_CPU_CACHE_MB=%s is not a number of MiB; using the default\n", mb);
+    }
   }
 
   c10::DataPtr allocate(std::size_t n) const override {
