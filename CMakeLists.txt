@@ -1,6 +1,6 @@
 # MotionGPT in C++ — top-level build.
 #
-# One library per top-level folder (dataprep <- checkpoints <- trainer <- pipeline).
+# One library per top-level folder: pipeline -> trainer -> {checkpoints, dataprep} -> core.
 # Each library is made of *components*: every subfolder with a CMakeLists.txt is one
 # static library (`mg_<library>_<component>`), so a change in one component only
 # rebuilds that component and what links it. See README "Architecture".
@@ -78,6 +78,7 @@ function(mg_add_components dir)
   endforeach()
 endfunction()
 
+add_subdirectory(core)
 mg_add_components(dataprep)
 mg_add_components(checkpoints)
 mg_add_components(trainer)

@@ -5,7 +5,7 @@
 # MOTIONGPT_BIN; tests/common/ holds helpers (fixture lookup, temp dirs, python oracles).
 add_library(mg_test_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_env.cpp)
 target_include_directories(mg_test_common PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(mg_test_common PUBLIC GTest::gtest mg_dataprep_core)
+target_link_libraries(mg_test_common PUBLIC GTest::gtest mg_core)
 target_compile_definitions(mg_test_common PRIVATE
     MOTIONGPT_FIXTURES_DEFAULT="${MOTIONGPT_FIXTURES}"
     MOTIONGPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/sha256.h"
 #include "dataprep/h5/instructions_file.h"
 #include "trainer/llama/llama_model.h"
 

@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <string>
 
-#include "dataprep/core/log.h"
-#include "dataprep/core/sha256.h"
+#include "core/log.h"
+#include "core/sha256.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/instruct/instruct.h"

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "dataprep/core/log.h"
+#include "core/log.h"
 #include "dataprep/prepare/prepare.h"
 
 namespace {

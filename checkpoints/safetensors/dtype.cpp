@@ -2,7 +2,7 @@
 #include <string>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 namespace {

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/error.h"
+#include "core/json.h"
 
 namespace mg {
 namespace {

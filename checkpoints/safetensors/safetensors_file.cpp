@@ -10,7 +10,7 @@
 #include <cstring>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

@@ -7,9 +7,9 @@
 #include <spdlog/spdlog.h>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json.h"
 
 namespace mg {
 namespace fs = std::filesystem;

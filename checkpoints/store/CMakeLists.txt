@@ -1,2 +1,2 @@
 # Checkpoint directories: atomic save, manifest + checksums, retention, resume lookup.
-mg_component(checkpoints_store DEPS mg_dataprep_core)
+mg_component(checkpoints_store DEPS mg_core)

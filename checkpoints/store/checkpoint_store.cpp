@@ -15,8 +15,9 @@
 
 #include "checkpoints/store/install_dir.h"
 #include "checkpoints/store/manifest.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/strings.h"
 
 namespace mg {
 namespace fs = std::filesystem;
@@ -24,16 +25,6 @@ namespace {
 
 constexpr const char* kLatest = "LATEST";
 constexpr const char* kPartialSuffix = ".partial";
-
-std::string trim(const std::string& s) {
-  size_t b = s.find_first_not_of(" \t\r\n");
-  size_t e = s.find_last_not_of(" \t\r\n");
-  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
-}
-
-bool has_suffix(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 }  // namespace
 

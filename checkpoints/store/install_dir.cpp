@@ -8,8 +8,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 
 namespace mg {
 namespace fs = std::filesystem;

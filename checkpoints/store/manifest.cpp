@@ -11,10 +11,10 @@
 #include <filesystem>
 
 #include "checkpoints/store/checkpoint_store.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json.h"
+#include "core/sha256.h"
 
 namespace mg {
 namespace fs = std::filesystem;

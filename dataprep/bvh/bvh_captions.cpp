@@ -3,19 +3,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/strings.h"
 #include "dataprep/bvh/bvh_reader.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
 
 namespace mg {
 namespace {
-
-std::string trim(const std::string& s) {
-  const size_t b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const size_t e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
 
 std::vector<std::string> split_hash(const std::string& s) {
   std::vector<std::string> parts;

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <string_view>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/bvh/bvh_file.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
 
 namespace mg {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 namespace {

@@ -1,9 +1,9 @@
 // The joint-map profiles of bvh_reader.h (table there) and the profile matcher.
 #include <algorithm>
 
+#include "core/error.h"
 #include "dataprep/bvh/bvh_reader.h"
 #include "dataprep/bvh/bvh_writer.h"
-#include "dataprep/core/error.h"
 
 namespace mg {
 namespace {

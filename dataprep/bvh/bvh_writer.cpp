@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/bvh/mat3.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
 #include "dataprep/motion/skeleton.h"
 
 namespace mg {

@@ -1,3 +1,3 @@
 # HDF5 file layer: the RAII wrapper (h5io) and the project's file schemas
 # (motions.h5 here; codes.h5 and instructions.h5 by their stages' owners).
-mg_component(dataprep_h5 DEPS mg_dataprep_core mg_hdf5)
+mg_component(dataprep_h5 DEPS mg_core mg_hdf5)

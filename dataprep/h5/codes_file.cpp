@@ -1,8 +1,9 @@
 // codes.h5 schema (layout in codes_file.h): validated write, checked read.
 #include "dataprep/h5/codes_file.h"
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/strings.h"
 #include "dataprep/h5/h5io.h"
 
 namespace mg {
@@ -11,11 +12,6 @@ namespace {
 constexpr const char* kFormat = "motiongpt.codes";
 constexpr int64_t kVersion = 1;
 const char* const kSplitNames[] = {"train", "val", "test"};
-
-std::string file_name_of(const std::string& path) {
-  auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
 
 // The writer's own invariants: a violation is our bug, not the user's input.
 void check_consistent(const CodesFile& c) {

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "core/strings.h"
+
 namespace mg {
 
 // ---------------------------------------------------------------- handles and errors
@@ -45,10 +47,6 @@ herr_t keep_innermost(unsigned, const H5E_error2_t* e, void* out) {
   return 0;
 }
 
-std::string file_name_of(const std::string& path) {
-  auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
 }  // namespace
 
 std::string hdf5_error_reason() {

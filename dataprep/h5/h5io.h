@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

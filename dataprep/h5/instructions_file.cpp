@@ -3,8 +3,9 @@
 
 #include <optional>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/strings.h"
 #include "dataprep/h5/h5io.h"
 
 namespace mg {
@@ -13,11 +14,6 @@ namespace {
 constexpr const char* kFormat = "motiongpt.instructions";
 constexpr int64_t kVersion = 1;
 const char* const kTaskNames[] = {"t2m", "init", "last", "key", "inbetween"};
-
-std::string file_name_of(const std::string& path) {
-  auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
 
 // A broken invariant of a split: the dataset it is in, the row, and what is wrong.
 struct Problem {

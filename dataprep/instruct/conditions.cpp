@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

@@ -8,8 +8,8 @@
 
 #include <unistd.h>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/h5/instructions_file.h"
 #include "dataprep/instruct/instruct_inputs.h"
 #include "dataprep/instruct/instruction_builder.h"

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <set>
 
-#include "dataprep/core/error.h"
-#include "dataprep/core/sha256.h"
+#include "core/error.h"
+#include "core/sha256.h"
 #include "dataprep/instruct/instruction_builder.h"
 #include "dataprep/instruct/prompt_template.h"
 

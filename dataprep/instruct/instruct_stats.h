@@ -6,7 +6,7 @@
 #include <map>
 #include <string>
 
-#include "dataprep/core/json.h"
+#include "core/json.h"
 #include "dataprep/h5/instructions_file.h"
 
 namespace mg {

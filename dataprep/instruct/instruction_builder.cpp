@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <exception>
-#include <thread>
 
-#include "dataprep/core/error.h"
-#include "dataprep/core/progress.h"
+#include "core/error.h"
+#include "core/parallel_for.h"
+#include "core/progress.h"
 #include "dataprep/instruct/conditions.h"
 #include "dataprep/instruct/example_rng.h"
 
@@ -116,18 +116,11 @@ InstructionSplit InstructionBuilder::build(const std::string& split, int threads
     const size_t workers = size_t(std::max(1, threads));
     std::vector<InstructionSplit> parts(workers);
     std::vector<SplitStats> part_stats(workers);
-    std::vector<std::exception_ptr> errors(workers);
-    std::vector<std::thread> pool;
+    parallel_for(int64_t(workers), int(workers), [&](int64_t w) {
+      const size_t lo = b0 + (b1 - b0) * size_t(w) / workers, hi = b0 + (b1 - b0) * size_t(w + 1) / workers;
+      build_range(plans, lo, hi, parts[size_t(w)], part_stats[size_t(w)]);
+    });
     for (size_t w = 0; w < workers; ++w) {
-      const size_t lo = b0 + (b1 - b0) * w / workers, hi = b0 + (b1 - b0) * (w + 1) / workers;
-      pool.emplace_back([&, w, lo, hi] {
-        try { build_range(plans, lo, hi, parts[w], part_stats[w]); }
-        catch (...) { errors[w] = std::current_exception(); }
-      });
-    }
-    for (auto& t : pool) t.join();
-    for (size_t w = 0; w < workers; ++w) {
-      if (errors[w]) std::rethrow_exception(errors[w]);
       append_split(out, parts[w]);
       stats.add(part_stats[w]);
     }

@@ -1,6 +1,6 @@
 #include "dataprep/instruct/prompt_template.h"
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 
 namespace mg {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 namespace fs = std::filesystem;

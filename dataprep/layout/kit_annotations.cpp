@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json.h"
 
 namespace mg {
 

@@ -2,8 +2,9 @@
 
 #include <set>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/strings.h"
 #include "dataprep/layout/file_probe.h"
 
 namespace mg {
@@ -12,15 +13,6 @@ const std::vector<std::string>& split_names() {
   static const std::vector<std::string> names{"train", "val", "test"};
   return names;
 }
-
-namespace {
-std::string trim(const std::string& s) {
-  size_t b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  size_t e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-}  // namespace
 
 std::vector<std::string> read_id_list(const std::string& path) {
   const std::string text = read_file(path);

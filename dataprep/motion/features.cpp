@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/motion/extraction_steps.h"
 #include "dataprep/motion/feature_layout.h"
 

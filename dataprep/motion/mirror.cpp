@@ -3,7 +3,7 @@
 
 #include <utility>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/motion/skeleton.h"
 
 namespace mg {

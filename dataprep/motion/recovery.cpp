@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/motion/feature_layout.h"
 #include "dataprep/motion/quaternion.h"
 

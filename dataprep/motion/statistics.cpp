@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/motion/feature_layout.h"
 
 namespace mg {

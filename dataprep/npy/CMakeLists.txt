@@ -1,2 +1,2 @@
 # NumPy .npy reader (format 1.0/2.0/3.0) and atomic writer (format 1.0).
-mg_component(dataprep_npy DEPS mg_dataprep_core)
+mg_component(dataprep_npy DEPS mg_core)

@@ -4,8 +4,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/npy/npy_header.h"
 
 namespace mg {

@@ -5,7 +5,7 @@
 #include <cctype>
 #include <map>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg::npy_detail {
 namespace {

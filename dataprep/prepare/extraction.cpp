@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <mutex>
 
-#include "dataprep/core/error.h"
-#include "dataprep/core/progress.h"
+#include "core/error.h"
+#include "core/parallel_for.h"
+#include "core/progress.h"
 #include "dataprep/motion/features.h"
-#include "dataprep/prepare/parallel_for.h"
 
 namespace mg {
 

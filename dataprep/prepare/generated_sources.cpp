@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <set>
 
+#include "core/error.h"
 #include "dataprep/bvh/bvh_reader.h"
-#include "dataprep/core/error.h"
 #include "dataprep/layout/split_lists.h"
 #include "dataprep/motion/mirror.h"
 #include "dataprep/npy/npy.h"

@@ -11,7 +11,8 @@
 #include <filesystem>
 #include <set>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
+#include "core/parallel_for.h"
 #include "dataprep/layout/caption_file.h"
 #include "dataprep/layout/file_probe.h"
 #include "dataprep/layout/kit_annotations.h"
@@ -20,7 +21,6 @@
 #include "dataprep/npy/npy.h"
 #include "dataprep/prepare/caption_mirror.h"
 #include "dataprep/prepare/clip_plan.h"
-#include "dataprep/prepare/parallel_for.h"
 #include "dataprep/prepare/prepare_source.h"
 
 namespace mg {

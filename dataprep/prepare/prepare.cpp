@@ -7,14 +7,14 @@
 #include <chrono>
 #include <filesystem>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/input_hash.h"
 #include "dataprep/bvh/bvh_reader.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/layout/split_lists.h"
 #include "dataprep/prepare/clip_plan.h"
 #include "dataprep/prepare/extraction.h"
-#include "dataprep/core/input_hash.h"
 #include "dataprep/prepare/prepare_source.h"
 #include "dataprep/prepare/prepare_stats.h"
 

@@ -2,8 +2,8 @@
 
 #include <cstring>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 
 namespace mg {
 namespace {

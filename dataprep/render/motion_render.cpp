@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/render/gif_writer.h"
 #include "dataprep/render/png_writer.h"
 

@@ -1,2 +1,2 @@
 # Procedural, deterministic motion dataset (action families with captioned parameters).
-mg_component(dataprep_synthetic DEPS mg_dataprep_core mg_dataprep_motion mg_dataprep_bvh)
+mg_component(dataprep_synthetic DEPS mg_core mg_dataprep_motion mg_dataprep_bvh)

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/synthetic/synthetic_family.h"
 
 namespace mg {

@@ -7,7 +7,7 @@ target_link_libraries(mg_sentencepiece_shim PRIVATE mg_sentencepiece)
 set_target_properties(mg_sentencepiece_shim PROPERTIES CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-mg_component(dataprep_tokenizer DEPS mg_dataprep_core ${CMAKE_DL_LIBS})
+mg_component(dataprep_tokenizer DEPS mg_core ${CMAKE_DL_LIBS})
 add_dependencies(mg_dataprep_tokenizer mg_sentencepiece_shim)
 target_compile_definitions(mg_dataprep_tokenizer PRIVATE
     MG_SPM_SHIM_PATH="$<TARGET_FILE:mg_sentencepiece_shim>")

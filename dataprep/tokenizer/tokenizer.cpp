@@ -2,9 +2,9 @@
 
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/sha256.h"
 #include "dataprep/tokenizer/spm_library.h"
 
 namespace mg {

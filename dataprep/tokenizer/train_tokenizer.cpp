@@ -5,8 +5,8 @@
 #include <string>
 #include <unordered_map>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/tokenizer/spm_library.h"
 #include "dataprep/tokenizer/tokenizer.h"
 

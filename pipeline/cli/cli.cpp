@@ -6,8 +6,8 @@
 #include <iostream>
 #include <map>
 
-#include "dataprep/core/error.h"
-#include "dataprep/core/log.h"
+#include "core/error.h"
+#include "core/log.h"
 #include "pipeline/cli/blas_check.h"
 #include "pipeline/config/binder.h"
 #include "pipeline/stages/runner.h"

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg::config {
 

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
+#include "core/atomic_file.h"
 #include "pipeline/config/bindings.h"
 
 namespace mg {

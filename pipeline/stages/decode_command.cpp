@@ -1,13 +1,13 @@
 #include <filesystem>
 #include <sstream>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/npy/npy.h"
-#include "trainer/vqvae/vqvae_codec.h"
 #include "pipeline/stages/stage_list.h"
+#include "trainer/vqvae/vqvae_codec.h"
 
 namespace mg {
 namespace {

@@ -1,7 +1,7 @@
 #include <iostream>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "pipeline/stages/generate_setup.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/evaluate/evaluate.h"

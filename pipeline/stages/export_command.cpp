@@ -2,7 +2,7 @@
 // (R, D) or joints (R, J, 3) recovered from the ric group (recover_from_ric).
 #include <spdlog/spdlog.h>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/motion/recovery.h"
 #include "dataprep/npy/npy.h"

@@ -10,10 +10,10 @@
 #include <csignal>
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/log.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/sha256.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/finetune/finetune.h"

@@ -1,8 +1,8 @@
 #include "pipeline/stages/generate_setup.h"
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/instruct/conditions.h"

@@ -2,7 +2,7 @@
 #include <iostream>
 #include <thread>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/instruct/instruct.h"
 #include "dataprep/instruct/instruct_stats.h"
 #include "pipeline/stages/stage_list.h"

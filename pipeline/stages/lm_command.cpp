@@ -3,7 +3,7 @@
 #include <memory>
 #include <sstream>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/llama/lm_check.h"

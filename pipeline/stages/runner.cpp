@@ -6,11 +6,11 @@
 #include <chrono>
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/input_hash.h"
-#include "dataprep/core/json.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/input_hash.h"
+#include "core/json.h"
+#include "core/sha256.h"
 
 namespace mg {
 namespace fs = std::filesystem;

@@ -1,6 +1,6 @@
 #include "pipeline/stages/stage.h"
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

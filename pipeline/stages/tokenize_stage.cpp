@@ -1,8 +1,8 @@
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
-#include "trainer/vqvae/vqvae_codec.h"
+#include "core/atomic_file.h"
 #include "pipeline/stages/stage_list.h"
+#include "trainer/vqvae/vqvae_codec.h"
 
 namespace mg {
 

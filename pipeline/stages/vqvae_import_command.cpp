@@ -1,9 +1,9 @@
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "trainer/vqvae/vqvae_codec.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "pipeline/stages/stage_list.h"
+#include "trainer/vqvae/vqvae_codec.h"
 
 namespace mg {
 

@@ -1,5 +1,5 @@
-#include "trainer/vqvae/vqvae_trainer.h"
 #include "pipeline/stages/stage_list.h"
+#include "trainer/vqvae/vqvae_trainer.h"
 
 namespace mg {
 

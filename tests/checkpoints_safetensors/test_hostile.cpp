@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "tests/checkpoints_safetensors/st_test_util.h"
 #include "tests/common/test_env.h"
 

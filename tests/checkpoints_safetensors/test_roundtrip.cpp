@@ -5,9 +5,9 @@
 #include <filesystem>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json.h"
 #include "tests/common/test_env.h"
 
 namespace mg {

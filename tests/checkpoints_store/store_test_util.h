@@ -3,7 +3,7 @@
 #include <fstream>
 #include <string>
 
-#include "dataprep/core/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace mg::test {
 

@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "checkpoints/store/checkpoint_store.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/json.h"
 #include "tests/checkpoints_store/store_test_util.h"
 #include "tests/common/test_env.h"
 

@@ -7,9 +7,9 @@
 
 #include "checkpoints/store/checkpoint_store.h"
 #include "checkpoints/store/install_dir.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json.h"
 #include "tests/checkpoints_store/store_test_util.h"
 #include "tests/common/test_env.h"
 

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
+#include "core/error.h"
 #include "dataprep/bvh/bvh_file.h"
-#include "dataprep/core/error.h"
 #include "tests/common/test_env.h"
 #include "tests/dataprep_bvh/bvh_test_util.h"
 

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <map>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/bvh/bvh_reader.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
 #include "dataprep/motion/features.h"
 #include "tests/common/test_env.h"
 #include "tests/dataprep_bvh/bvh_test_util.h"

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <random>
 
+#include "core/error.h"
 #include "dataprep/bvh/bvh_reader.h"
 #include "dataprep/bvh/bvh_writer.h"
 #include "dataprep/bvh/mat3.h"
-#include "dataprep/core/error.h"
 #include "tests/common/test_env.h"
 #include "tests/dataprep_bvh/bvh_test_util.h"
 

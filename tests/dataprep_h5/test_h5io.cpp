@@ -5,7 +5,7 @@
 
 #include <fstream>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/h5/h5io.h"
 #include "tests/common/test_env.h"
 

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/h5/h5io.h"
 #include "dataprep/h5/motions_file.h"
 #include "tests/common/test_env.h"

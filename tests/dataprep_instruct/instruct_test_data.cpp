@@ -4,7 +4,7 @@
 #include <cmath>
 #include <regex>
 
-#include "dataprep/core/sha256.h"
+#include "core/sha256.h"
 #include "tests/common/test_env.h"
 
 namespace mg::test {

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "dataprep/h5/codes_file.h"
-#include "dataprep/h5/motions_file.h"
 #include "dataprep/h5/instructions_file.h"
+#include "dataprep/h5/motions_file.h"
 #include "dataprep/instruct/instruct.h"
 #include "dataprep/tokenizer/tokenizer.h"
 

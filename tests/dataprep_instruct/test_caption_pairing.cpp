@@ -1,6 +1,6 @@
 // Caption spans -> code ranges, computed by hand from the rule
 // codes[floor((t0*fps - start)/4) : floor((t1*fps - start)/4)], clamped to [0, L].
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/instruct/caption_pairing.h"
 #include "tests/common/test_env.h"
 

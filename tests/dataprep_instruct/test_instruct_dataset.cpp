@@ -2,8 +2,8 @@
 // back to its source codes and condition, the same seed gives the same file, another
 // seed other conditions, the stats add up, and h5py sees the documented layout.
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/json.h"
 #include "dataprep/h5/instructions_file.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"

@@ -2,7 +2,7 @@
 // `--show` preview, through the library calls the stage uses.
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
+#include "core/atomic_file.h"
 #include "dataprep/instruct/prompt_template.h"
 #include "tests/common/test_env.h"
 #include "tests/dataprep_instruct/instruct_test_data.h"

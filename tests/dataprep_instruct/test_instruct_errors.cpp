@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/sha256.h"
 #include "dataprep/instruct/instruct_stats.h"
 #include "tests/common/test_env.h"
 #include "tests/dataprep_instruct/instruct_test_data.h"

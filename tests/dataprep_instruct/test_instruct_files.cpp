@@ -2,8 +2,8 @@
 // examples, and h5py opens instructions.h5 with the documented layout and dtypes.
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/json.h"
 #include "dataprep/h5/instructions_file.h"
 #include "tests/common/test_env.h"
 #include "tests/dataprep_instruct/instruct_test_data.h"

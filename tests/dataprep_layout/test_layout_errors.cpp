@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/layout/caption_file.h"
 #include "dataprep/layout/file_probe.h"
 #include "dataprep/layout/kit_annotations.h"

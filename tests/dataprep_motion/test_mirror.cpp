@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/motion/extraction_steps.h"
 #include "dataprep/motion/feature_layout.h"
 #include "dataprep/motion/features.h"

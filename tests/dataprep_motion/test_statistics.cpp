@@ -5,8 +5,8 @@
 #include <random>
 #include <sstream>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/motion/feature_layout.h"
 #include "dataprep/motion/statistics.h"
 #include "tests/dataprep_motion/motion_fixtures.h"

@@ -2,7 +2,7 @@
 // (251-D) consistency, error reporting (5.11), and feature layout arithmetic (section 4).
 #include <gtest/gtest.h>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/motion/extraction_steps.h"
 #include "dataprep/motion/feature_layout.h"
 #include "dataprep/motion/features.h"

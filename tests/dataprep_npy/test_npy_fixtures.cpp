@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/sha256.h"
 #include "dataprep/npy/npy.h"
 #include "tests/common/test_env.h"
 

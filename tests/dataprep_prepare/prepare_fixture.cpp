@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg::test {
 namespace fs = std::filesystem;

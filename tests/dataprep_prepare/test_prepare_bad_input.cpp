@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
+#include "core/atomic_file.h"
 #include "dataprep/npy/npy.h"
 #include "tests/dataprep_prepare/prepare_fixture.h"
 

@@ -5,10 +5,10 @@
 #include <atomic>
 #include <stdexcept>
 
+#include "core/parallel_for.h"
 #include "dataprep/motion/skeleton.h"
 #include "dataprep/prepare/caption_mirror.h"
 #include "dataprep/prepare/clip_plan.h"
-#include "dataprep/prepare/parallel_for.h"
 
 namespace mg {
 namespace {

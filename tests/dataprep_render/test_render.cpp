@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/motion/skeleton.h"
 #include "dataprep/npy/npy.h"
 #include "dataprep/render/gif_writer.h"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/motion/skeleton.h"
 #include "dataprep/synthetic/synthetic.h"
 #include "tests/dataprep_synthetic/clip_measures.h"

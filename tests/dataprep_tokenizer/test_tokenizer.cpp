@@ -3,8 +3,8 @@
 // published LLaMA encoding of "Hello world" ([1, 15043, 3186] with BOS).
 #include <fstream>
 
-#include "dataprep/core/error.h"
-#include "dataprep/core/sha256.h"
+#include "core/error.h"
+#include "core/sha256.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"
 

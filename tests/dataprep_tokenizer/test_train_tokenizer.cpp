@@ -2,8 +2,8 @@
 // convention, one token per digit, byte fallback, and the same bytes on every run.
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"
 

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <set>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/json.h"
 #include "tests/common/test_env.h"
 
 namespace mg {

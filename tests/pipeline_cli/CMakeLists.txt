@@ -1,2 +1,2 @@
-mg_test(test_pipeline_cli LABELS integration DEPS mg_dataprep_core)
+mg_test(test_pipeline_cli LABELS integration DEPS mg_core)
 add_dependencies(test_pipeline_cli motiongpt)

@@ -1,7 +1,7 @@
 // The CLI as a user meets it: help, exit codes, error messages.
 #include <gtest/gtest.h>
 
-#include "dataprep/core/atomic_file.h"
+#include "core/atomic_file.h"
 #include "tests/common/test_env.h"
 
 namespace mg {

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "pipeline/config/binder.h"
 #include "pipeline/config/config.h"
 #include "tests/common/test_env.h"

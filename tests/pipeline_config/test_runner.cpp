@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "dataprep/core/atomic_file.h"
+#include "core/atomic_file.h"
 #include "pipeline/stages/runner.h"
 #include "tests/common/test_env.h"
 

@@ -6,11 +6,11 @@
 #include <set>
 #include <sstream>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
+#include "tests/common/test_env.h"
 #include "trainer/evaluate/metrics.h"
 #include "trainer/evaluate/pose_consistency.h"
-#include "tests/common/test_env.h"
 
 namespace mg {
 namespace {

@@ -3,10 +3,10 @@
 // their released names; embeddings of the same inputs must agree.
 #include <gtest/gtest.h>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/npy/npy.h"
-#include "trainer/evaluate/t2m_evaluator.h"
 #include "tests/common/test_env.h"
+#include "trainer/evaluate/t2m_evaluator.h"
 
 namespace mg {
 namespace {

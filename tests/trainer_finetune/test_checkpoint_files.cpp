@@ -4,8 +4,8 @@
 
 #include <fstream>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "tests/common/test_env.h"
 #include "trainer/finetune/checkpoint_io.h"
 #include "trainer/finetune/metrics_log.h"

@@ -13,8 +13,8 @@
 #include <thread>
 
 #include "checkpoints/store/checkpoint_store.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/sha256.h"
 #include "tests/common/test_env.h"
 #include "tests/trainer_finetune/tiny_run.h"
 

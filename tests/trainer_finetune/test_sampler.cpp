@@ -6,7 +6,7 @@
 #include <numeric>
 #include <set>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "trainer/finetune/sampler.h"
 
 namespace mg {

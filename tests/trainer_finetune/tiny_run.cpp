@@ -15,8 +15,8 @@
 #include <thread>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/sha256.h"
 #include "dataprep/h5/instructions_file.h"
 #include "tests/common/test_env.h"
 #include "trainer/llama/llama_model.h"

@@ -1,6 +1,6 @@
 #include "tests/trainer_generate/generate_test_util.h"
 
-#include "dataprep/core/atomic_file.h"
+#include "core/atomic_file.h"
 #include "dataprep/npy/npy.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"

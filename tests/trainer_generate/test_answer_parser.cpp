@@ -3,7 +3,7 @@
 // to the first out-of-range value), on answers written by hand.
 #include <gtest/gtest.h>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "trainer/generate/answer_parser.h"
 
 namespace mg {

@@ -4,8 +4,8 @@
 // skeleton, a condition frame outside the clip. Each has a positive control beside it.
 #include <gtest/gtest.h>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/npy/npy.h"
 #include "tests/common/test_env.h"
 #include "tests/trainer_generate/generate_test_util.h"

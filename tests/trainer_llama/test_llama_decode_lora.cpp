@@ -3,9 +3,9 @@
 
 #include <set>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json.h"
 #include "tests/trainer_llama/llama_test_util.h"
 #include "trainer/llama/peft_adapter.h"
 

@@ -2,7 +2,7 @@
 // (value and gradients) and the small-batch decode GEMV.
 #include <gtest/gtest.h>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "tests/trainer_llama/llama_test_util.h"
 #include "trainer/llama/decode_gemv.h"
 

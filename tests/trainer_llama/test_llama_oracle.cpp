@@ -3,8 +3,8 @@
 // writes the model files by hand, so the loader is checked against a foreign writer.
 #include <gtest/gtest.h>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/json.h"
 #include "dataprep/npy/npy.h"
 #include "tests/trainer_llama/llama_test_util.h"
 #include "trainer/llama/peft_adapter.h"

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/motion/recovery.h"
 #include "dataprep/npy/npy.h"

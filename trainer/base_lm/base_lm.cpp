@@ -1,7 +1,7 @@
 #include "trainer/base_lm/base_lm.h"
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "trainer/llama/llama_model.h"
 

@@ -10,7 +10,7 @@
 #include <climits>
 #include <cstdlib>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

@@ -1,6 +1,6 @@
 #include "trainer/evaluate/evaluate_items.h"
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "trainer/vqvae/motion_norm.h"
 
 namespace mg {

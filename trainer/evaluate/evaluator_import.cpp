@@ -1,6 +1,6 @@
 #include "trainer/evaluate/evaluator_import.h"
 
-#include "dataprep/core/atomic_file.h"
+#include "core/atomic_file.h"
 #include "trainer/evaluate/t2m_evaluator.h"
 
 namespace mg {

@@ -3,7 +3,7 @@
 // the text encoder; R-Precision and MM-Dist per batch, FID and Diversity over all.
 #include <spdlog/spdlog.h>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/npy/npy.h"
 #include "trainer/evaluate/metrics.h"
 #include "trainer/evaluate/report.h"

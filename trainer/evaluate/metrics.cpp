@@ -4,7 +4,7 @@
 #include <numeric>
 #include <random>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 namespace {

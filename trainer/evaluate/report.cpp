@@ -2,8 +2,8 @@
 
 #include <cstdio>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/json.h"
 #include "trainer/evaluate/metrics.h"
 
 namespace mg {

@@ -4,7 +4,7 @@
 #include <set>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 namespace nn = torch::nn;

@@ -4,7 +4,7 @@
 #include <set>
 #include <sstream>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/npy/npy.h"
 
 namespace mg {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

@@ -3,8 +3,8 @@
 #include <cstring>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 
 namespace mg {
 

@@ -9,9 +9,9 @@
 #include <thread>
 
 #include "checkpoints/store/checkpoint_store.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/sha256.h"
 #include "trainer/finetune/adamw.h"
 #include "trainer/finetune/checkpoint_io.h"
 #include "trainer/finetune/finetune_setup.h"

@@ -5,8 +5,8 @@
 #include <filesystem>
 
 #include "checkpoints/store/checkpoint_store.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/sha256.h"
+#include "core/error.h"
+#include "core/sha256.h"
 #include "trainer/finetune/sampler.h"
 #include "trainer/llama/llama_model.h"
 

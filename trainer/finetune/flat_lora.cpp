@@ -1,6 +1,6 @@
 #include "trainer/finetune/flat_lora.h"
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

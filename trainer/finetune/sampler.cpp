@@ -4,7 +4,7 @@
 #include <numeric>
 #include <string>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

@@ -3,8 +3,8 @@
 #include <sstream>
 #include <vector>
 
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/error.h"
+#include "core/json.h"
 #include "trainer/finetune/sampler.h"
 
 namespace mg {

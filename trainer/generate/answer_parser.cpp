@@ -2,17 +2,11 @@
 
 #include <cctype>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
+#include "core/strings.h"
 
 namespace mg {
 namespace {
-
-std::string trim(const std::string& s) {
-  size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return s.substr(a, b - a);
-}
 
 // "" on success, else the reason.
 std::string strict_parse(const std::string& text, int64_t codebook, std::vector<int64_t>& out) {

@@ -1,6 +1,6 @@
 #include "trainer/generate/code_grammar.h"
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/tokenizer/tokenizer.h"
 
 namespace mg {

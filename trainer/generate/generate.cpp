@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <set>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/instruct/prompt_template.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "trainer/generate/answer_parser.h"

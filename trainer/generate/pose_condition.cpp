@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/error.h"
 #include "dataprep/bvh/bvh_reader.h"
-#include "dataprep/core/error.h"
 #include "dataprep/motion/features.h"
 #include "dataprep/motion/skeleton.h"
 #include "dataprep/npy/npy.h"

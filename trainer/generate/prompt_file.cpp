@@ -1,8 +1,8 @@
 #include <fstream>
 #include <set>
 
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/error.h"
+#include "core/json.h"
 #include "trainer/generate/answer_parser.h"
 #include "trainer/generate/generate.h"
 

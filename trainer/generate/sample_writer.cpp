@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
+#include "core/atomic_file.h"
+#include "core/json.h"
 #include "dataprep/bvh/bvh_writer.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/json.h"
 #include "dataprep/motion/skeleton.h"
 #include "dataprep/npy/npy.h"
 #include "dataprep/render/motion_render.h"

@@ -2,7 +2,7 @@
 
 #include <limits>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

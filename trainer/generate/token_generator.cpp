@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "trainer/llama/llama_model.h"
 
 namespace mg {

@@ -1,7 +1,7 @@
 // AdaptedLinear: a frozen projection with an optional LoRA side branch (PEFT math).
 #include <cmath>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "trainer/llama/decode_gemv.h"
 #include "trainer/llama/llama_model.h"
 

@@ -5,7 +5,7 @@
 // dh = (softmax(h W^T) - onehot(target)) W. Computing it while the chunk's logits are
 // hot means the (N, V) logits (128 MB for 1k tokens x 32k vocab) never exist, and
 // log-softmax runs once instead of forward + backward passes over them.
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "trainer/llama/llama_model.h"
 
 namespace mg {

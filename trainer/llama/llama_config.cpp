@@ -1,9 +1,9 @@
 // config.json <-> LlamaConfig, and parameter-count arithmetic (no tensors).
 #include <cmath>
 
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json.h"
 #include "trainer/llama/llama.h"
 
 namespace mg {

@@ -3,7 +3,7 @@
 // alive), so loading costs page-cache, not copies.
 #include <spdlog/spdlog.h>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/llama/peft_adapter.h"
 

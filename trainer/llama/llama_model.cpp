@@ -1,7 +1,7 @@
 // LlamaModel: construction from named HF tensors, full and cached forward, LoRA wiring.
 #include <cmath>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "trainer/llama/llama_model.h"
 
 namespace mg {

@@ -4,9 +4,9 @@
 #include <cstdio>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json.h"
 #include "trainer/llama/llama_model.h"
 
 namespace mg {

@@ -1,10 +1,10 @@
 // run_lm_check: full forward for the logits, then greedy decoding with the KV cache.
 #include <spdlog/spdlog.h>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "dataprep/npy/npy.h"
-#include "trainer/llama/lm_check.h"
 #include "trainer/llama/llama_model.h"
+#include "trainer/llama/lm_check.h"
 
 namespace mg {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

@@ -9,9 +9,9 @@
 #include <random>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/progress.h"
-#include "dataprep/core/sha256.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/sha256.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/motion/recovery.h"

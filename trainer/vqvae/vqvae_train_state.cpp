@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/json.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json.h"
 #include "trainer/vqvae/vqvae_weights.h"
 
 namespace mg {

@@ -9,10 +9,10 @@
 #include <optional>
 
 #include "checkpoints/store/checkpoint_store.h"
-#include "dataprep/core/atomic_file.h"
-#include "dataprep/core/error.h"
-#include "dataprep/core/progress.h"
-#include "dataprep/core/sha256.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/sha256.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/motion/recovery.h"
 #include "trainer/vqvae/motion_norm.h"

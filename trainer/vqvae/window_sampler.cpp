@@ -5,7 +5,7 @@
 #include <numeric>
 #include <random>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 #include "trainer/vqvae/vqvae_model.h"
 
 namespace mg {

@@ -11,8 +11,8 @@ add_executable(fuzz_safetensors_header
     fuzz_safetensors_header.cpp
     ${CMAKE_SOURCE_DIR}/checkpoints/safetensors/header.cpp
     ${CMAKE_SOURCE_DIR}/checkpoints/safetensors/dtype.cpp
-    ${CMAKE_SOURCE_DIR}/dataprep/core/json.cpp
-    ${CMAKE_SOURCE_DIR}/dataprep/core/error.cpp)
+    ${CMAKE_SOURCE_DIR}/core/json.cpp
+    ${CMAKE_SOURCE_DIR}/core/error.cpp)
 target_include_directories(fuzz_safetensors_header PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_options(fuzz_safetensors_header PRIVATE ${fuzz_flags} -g -O1)
 target_link_options(fuzz_safetensors_header PRIVATE ${fuzz_flags})

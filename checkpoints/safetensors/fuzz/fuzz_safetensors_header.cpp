@@ -15,7 +15,7 @@
 #include <cstdint>
 
 #include "checkpoints/safetensors/safetensors.h"
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace {
 

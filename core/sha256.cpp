@@ -1,10 +1,10 @@
-#include "dataprep/core/sha256.h"
+#include "core/sha256.h"
 
 #include <cstdio>
 #include <cstring>
 #include <vector>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 namespace {

@@ -9,6 +9,15 @@
 
 namespace mg {
 
+// The exit codes of every command, launch path included (mpirun, `pipeline run`, the
+// Slurm scripts); docs/cli.md explains them.
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;   // a broken invariant of ours: a bug to report
+constexpr int kExitBadInput = 2;   // bad input, config or environment (missing file,
+                                   // full disk): the message says what to fix
+constexpr int kExitStopped = 75;   // stopped by SIGTERM/SIGINT after saving a checkpoint:
+                                   // run the same command again to resume (EX_TEMPFAIL)
+
 enum class ErrorKind { BadInput, Internal };
 
 class Error : public std::runtime_error {
@@ -16,7 +25,7 @@ class Error : public std::runtime_error {
   Error(ErrorKind kind, std::string message);
 
   ErrorKind kind() const { return kind_; }
-  int exit_code() const { return kind_ == ErrorKind::BadInput ? 2 : 1; }
+  int exit_code() const { return kind_ == ErrorKind::BadInput ? kExitBadInput : kExitInternal; }
 
   // Context setters return *this so a throw site reads like a sentence:
   //   throw bad_input("expected 263 columns").file(p).field("/features").row(12);

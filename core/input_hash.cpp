@@ -1,9 +1,9 @@
-#include "dataprep/core/input_hash.h"
+#include "core/input_hash.h"
 
 #include <algorithm>
 #include <filesystem>
 
-#include "dataprep/core/sha256.h"
+#include "core/sha256.h"
 
 namespace mg {
 namespace fs = std::filesystem;

@@ -2,7 +2,7 @@
 
 #include <fstream>
 
-#include "dataprep/core/sha256.h"
+#include "core/sha256.h"
 #include "tests/common/test_env.h"
 
 namespace mg {

@@ -1,4 +1,4 @@
-#include "dataprep/prepare/parallel_for.h"
+#include "core/parallel_for.h"
 
 #include <algorithm>
 #include <atomic>

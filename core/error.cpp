@@ -1,4 +1,4 @@
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 

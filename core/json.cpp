@@ -1,4 +1,4 @@
-#include "dataprep/core/json.h"
+#include "core/json.h"
 
 #include <cctype>
 #include <cerrno>
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 namespace {

@@ -1,10 +1,10 @@
-#include "dataprep/core/progress.h"
+#include "core/progress.h"
 
 #include <unistd.h>
 
 #include <cstdio>
 
-#include "dataprep/core/log.h"
+#include "core/log.h"
 
 namespace mg {
 

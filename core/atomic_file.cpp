@@ -1,4 +1,4 @@
-#include "dataprep/core/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "dataprep/core/error.h"
+#include "core/error.h"
 
 namespace mg {
 namespace fs = std::filesystem;

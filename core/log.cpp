@@ -1,4 +1,4 @@
-#include "dataprep/core/log.h"
+#include "core/log.h"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 

@@ -1,0 +1,3 @@
+# What every library stands on: errors, logging, JSON, hashing, atomic files, progress,
+# threads, strings, seeded random streams. No libtorch, no HDF5, no MPI.
+mg_component(core DEPS spdlog::spdlog Threads::Threads)

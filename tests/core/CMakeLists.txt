@@ -1,0 +1,1 @@
+mg_test(test_core LABELS unit DEPS mg_core)
