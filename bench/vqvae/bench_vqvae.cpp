@@ -22,7 +22,7 @@
 #include "bench/common/baseline_env.h"
 #include "trainer/runtime/start_runtime.h"
 #include "trainer/vqvae/vqvae_model.h"
-#include "trainer/vqvae/vqvae_train_state.h"
+#include "trainer/training/adamw.h"
 #include "trainer/vqvae/winograd_conv1d.h"
 
 namespace {
@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
   model->train();
   std::vector<std::pair<std::string, torch::Tensor>> params;
   for (const auto& p : model->named_parameters()) params.emplace_back(p.key(), p.value());
-  mg::AdamW opt(params, 0.9, 0.99, 1e-8, 0.0);
+  mg::AdamW opt(params, {0.9, 0.99, 1e-8, 0.0});
   auto x = torch::randn({batch, window, 263}).to(dev);
   auto sync = [&] {
     if (dev.is_cuda()) torch::cuda::synchronize();
@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
     loss.backward();
     sync();
     auto t2 = clock_type::now();
-    opt.step(t, 2e-4);
+    opt.step(2e-4);
     sync();
     t_fwd += std::chrono::duration<double>(t1 - t0).count();
     t_bwd += std::chrono::duration<double>(t2 - t1).count();

@@ -4,7 +4,7 @@
 #   cluster/mpirun/finetune.sh configs/humanml3d.yaml cluster/mpirun/hostfile.example
 #
 # Ranks = the hostfile's slots; one rank per GPU, rank r uses its node-local GPU.
-# Ctrl-C / SIGTERM: every rank finishes its step, rank 0 checkpoints, exit 0. Run the
+# Ctrl-C / SIGTERM: every rank finishes its step, rank 0 checkpoints, exit 75. Run the
 # same command again to resume (--resume auto). mpirun forwards SIGTERM to the ranks
 # and kills them after odls_base_sigkill_timeout seconds (1 by default): raise it so a
 # checkpoint can finish writing.

@@ -7,10 +7,11 @@
 #
 # How a stop looks: Slurm sends SIGTERM to every rank (preemption with
 # PreemptMode=REQUEUE, or --signal below shortly before the time limit). Each rank
-# finishes its current optimizer step, rank 0 writes a checkpoint, the job step exits 0
-# and the job goes back in the queue; on restart `--resume auto` continues where it
-# stopped. A crashed or killed rank ends the whole step (--kill-on-bad-exit), so the job
-# never hangs; the last complete checkpoint stays valid.
+# finishes its current optimizer step, rank 0 writes a checkpoint, every rank exits 75
+# ("stopped, checkpoint saved") and this script puts the job back in the queue; on
+# restart `--resume auto` continues where it stopped. A crashed or killed rank ends the
+# whole step (--kill-on-bad-exit), so the job never hangs; the last complete checkpoint
+# stays valid.
 #SBATCH --job-name=motiongpt-finetune
 #SBATCH --nodes=1
 #SBATCH --ntasks-per-node=8          # one rank per GPU
@@ -25,12 +26,6 @@ set -euo pipefail
 
 CONFIG=${1:-${CONFIG:?pass the config file as the first argument or in CONFIG}}
 MOTIONGPT=${MOTIONGPT:-motiongpt}
-# The run directory (finetune.output, relative to run.work_dir): adapter/ appears when done.
-if [ -z "${RUN_DIR:-}" ]; then
-  work=$("$MOTIONGPT" config show "$CONFIG" --section run | awk '$1 == "work_dir:" {print $2}')
-  out=$("$MOTIONGPT" config show "$CONFIG" --section finetune | awk '$1 == "output:" {print $2}')
-  case "$out" in /*) RUN_DIR=$out ;; *) RUN_DIR=$work/$out ;; esac
-fi
 
 echo "$(date -u +%FT%TZ) job $SLURM_JOB_ID restart ${SLURM_RESTART_COUNT:-0}: $SLURM_NNODES nodes x $SLURM_NTASKS_PER_NODE ranks"
 
@@ -43,15 +38,11 @@ srun --kill-on-bad-exit=1 --mpi=pmix --cpu-bind=cores \
 status=$?
 set -e
 
-if [ -d "$RUN_DIR/adapter" ]; then
-  echo "fine-tuning complete: $RUN_DIR/adapter"
-  exit 0
-fi
-if [ "$status" -eq 0 ]; then
-  # Stopped by SIGTERM with a checkpoint saved (time limit): continue in a new slot.
-  echo "stopped with a checkpoint; requeueing job $SLURM_JOB_ID"
-  scontrol requeue "$SLURM_JOB_ID"
-  exit 0
-fi
-echo "fine-tuning failed (exit $status); the last checkpoint in $RUN_DIR/checkpoints is intact" >&2
+case "$status" in
+  0) echo "fine-tuning complete" ;;
+  75) echo "stopped with a checkpoint saved; requeueing job $SLURM_JOB_ID"
+      scontrol requeue "$SLURM_JOB_ID"
+      status=0 ;;
+  *) echo "fine-tuning failed (exit $status); the last complete checkpoint is intact" >&2 ;;
+esac
 exit "$status"

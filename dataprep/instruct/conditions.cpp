@@ -7,7 +7,7 @@
 
 namespace mg {
 
-std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max, ExampleRng& rng) {
+std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max, SplitMix64& rng) {
   if (length == 0 || key_min < 1 || key_max < key_min)
     throw internal_error("sample_key_positions: bad arguments");
   const size_t k = std::min(length, size_t(rng.between(key_min, key_max)));
@@ -21,7 +21,7 @@ std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max
 }
 
 std::vector<int16_t> choose_condition(TaskKind task, const int16_t* codes, size_t length,
-                                      const InstructOptions& o, ExampleRng& rng) {
+                                      const InstructOptions& o, SplitMix64& rng) {
   if (length == 0) throw internal_error("choose_condition: empty code sequence");
   const size_t first = std::min(length, size_t(o.init_codes));
   const size_t last = std::min(length, size_t(o.last_codes));

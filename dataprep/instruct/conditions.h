@@ -12,17 +12,17 @@
 #include <vector>
 
 #include "dataprep/h5/instructions_file.h"
-#include "dataprep/instruct/example_rng.h"
+#include "core/random.h"
 #include "dataprep/instruct/instruct_options.h"
 
 namespace mg {
 
 // Sorted positions of the key codes of a sequence of `length` codes (length > 0).
-std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max, ExampleRng& rng);
+std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max, SplitMix64& rng);
 
 // The condition codes of `task` for codes[0..length), length > 0. Only key draws from
 // `rng`.
 std::vector<int16_t> choose_condition(TaskKind task, const int16_t* codes, size_t length,
-                                      const InstructOptions& options, ExampleRng& rng);
+                                      const InstructOptions& options, SplitMix64& rng);
 
 }  // namespace mg

@@ -7,10 +7,13 @@
 #include "core/parallel_for.h"
 #include "core/progress.h"
 #include "dataprep/instruct/conditions.h"
-#include "dataprep/instruct/example_rng.h"
+#include "core/random.h"
 
 namespace mg {
 namespace {
+
+// What a draw is for; part of its key.
+enum class Draw : uint64_t { Caption = 1, Condition = 2 };
 
 constexpr size_t kBatch = 4096;  // examples per parallel round (one progress step)
 
@@ -60,11 +63,11 @@ std::vector<ExamplePlan> InstructionBuilder::plan(const std::string& split, Spli
         for (TaskKind t : tasks_) plans.push_back({seq, s, t});
     } else if (options_.captions == "one_per_task") {
       for (TaskKind t : tasks_) {
-        ExampleRng rng(seed_, {uint64_t(Draw::Caption), uint64_t(seq), uint64_t(t)});
+        SplitMix64 rng(seed_, {uint64_t(Draw::Caption), uint64_t(seq), uint64_t(t)});
         plans.push_back({seq, slices[rng.below(n)], t});
       }
     } else {  // one: the reference's single caption shared by every task
-      ExampleRng rng(seed_, {uint64_t(Draw::Caption), uint64_t(seq)});
+      SplitMix64 rng(seed_, {uint64_t(Draw::Caption), uint64_t(seq)});
       const CaptionSlice& s = slices[rng.below(n)];
       for (TaskKind t : tasks_) plans.push_back({seq, s, t});
     }
@@ -75,7 +78,7 @@ std::vector<ExamplePlan> InstructionBuilder::plan(const std::string& split, Spli
 RenderedExample InstructionBuilder::render(const ExamplePlan& p) const {
   const int16_t* c = codes_.codes.data() + codes_.offsets[p.sequence] + p.slice.begin;
   const size_t length = size_t(p.slice.end - p.slice.begin);
-  ExampleRng rng(seed_, {uint64_t(Draw::Condition), uint64_t(p.sequence),
+  SplitMix64 rng(seed_, {uint64_t(Draw::Condition), uint64_t(p.sequence),
                          uint64_t(p.slice.caption), uint64_t(p.task)});
   std::vector<int16_t> condition = choose_condition(p.task, c, length, options_, rng);
   return render_example(p.task, captions_.text[size_t(p.slice.caption)], condition, c, length);

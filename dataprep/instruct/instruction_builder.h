@@ -2,7 +2,7 @@
 // InstructionBuilder: code sequences + paired captions -> the examples of one split.
 // File order is deterministic: sequences in the order of codes.h5 /splits/<split>, then
 // captions, then tasks in TaskKind order. Which caption (captions: one | one_per_task |
-// all) and which key positions are drawn from per-example generators (example_rng.h),
+// all) and which key positions are drawn from per-example generators (core/random.h),
 // so the result depends on the seed only, not on the number of threads.
 #include <cstdint>
 #include <string>

@@ -79,10 +79,8 @@ std::map<std::string, std::vector<std::string>> synthetic_splits(const Synthetic
   const int n_val = static_cast<int>(std::lround(n * opts.val_fraction));
   std::map<std::string, std::vector<std::string>> splits = {{"train", {}}, {"val", {}}, {"test", {}}};
   for (int f = 0; f < static_cast<int>(families().size()); ++f) {
-    std::vector<int> order(n);
-    for (int i = 0; i < n; ++i) order[i] = i;
     synth::Rng rng(static_cast<uint64_t>(opts.seed), kSplitStream + f, 0);
-    for (int i = n - 1; i > 0; --i) std::swap(order[i], order[rng.pick(i + 1)]);
+    const std::vector<int64_t> order = shuffled_range(n, rng);
     std::vector<char> which(n, 't');  // per clip index: v(al), e (test), t(rain)
     for (int i = 0; i < n_val; ++i) which[order[i]] = 'v';
     for (int i = n_val; i < std::min(n, 2 * n_val); ++i) which[order[i]] = 'e';

@@ -53,25 +53,6 @@ void pose_to_positions(const Pose& pose, double* out) {
     for (int a = 0; a < 3; ++a) out[j * 3 + a] = x[j][a] + shift[a];
 }
 
-Rng::Rng(uint64_t seed, uint64_t family, uint64_t index)
-    : state_(seed * 0x9E3779B97F4A7C15ull ^ (family + 1) * 0xBF58476D1CE4E5B9ull ^
-             (index + 1) * 0x94D049BB133111EBull) {
-  next();
-}
-
-uint64_t Rng::next() {
-  uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-double Rng::uniform(double lo, double hi) {
-  return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53;
-}
-
-int Rng::pick(int n) { return static_cast<int>(next() % static_cast<uint64_t>(n)); }
-
 double smoothstep(double u) {
   u = std::clamp(u, 0.0, 1.0);
   return u * u * (3 - 2 * u);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/random.h"
 #include "dataprep/bvh/mat3.h"
 
 namespace mg::synth {
@@ -45,17 +46,12 @@ inline rot3::Mat3 rot_z(double a) { return rot3::axis_rotation(2, a); }
 // y = lift.
 void pose_to_positions(const Pose& pose, double* out);
 
-// Deterministic 64-bit stream (SplitMix64): the same seed gives the same numbers on
-// every platform (std:: distributions are implementation-defined).
-class Rng {
+// The random stream of one clip (or of one family's split shuffle): a keyed
+// core/random.h stream, the same on every platform.
+class Rng : public SplitMix64 {
  public:
-  Rng(uint64_t seed, uint64_t family, uint64_t index);
-  uint64_t next();
-  double uniform(double lo, double hi);  // [lo, hi)
-  int pick(int n);                       // [0, n)
-
- private:
-  uint64_t state_;
+  Rng(uint64_t seed, uint64_t family, uint64_t index) : SplitMix64(seed, {family, index}) {}
+  int pick(int n) { return int(below(uint64_t(n))); }  // [0, n)
 };
 
 // Smooth 0 -> 1 over u in [0, 1] (clamped), zero slope at both ends.

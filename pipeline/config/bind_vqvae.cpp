@@ -39,6 +39,8 @@ void bind(Binder& b, VqvaeOptions& o) {
     t.field("val_max_clips", v.val_max_clips).min(0);
     t.field("checkpoint_every", v.checkpoint_every).min(1);
     t.field("keep_checkpoints", v.keep_checkpoints).min(1);
+    t.field("resume", v.resume);
+    t.field("allow_resume_mismatch", v.allow_resume_mismatch);
   });
 }
 

@@ -7,7 +7,7 @@
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/npy/npy.h"
 #include "pipeline/stages/stage_list.h"
-#include "trainer/vqvae/vqvae_codec.h"
+#include "trainer/vqvae/decode.h"
 
 namespace mg {
 namespace {

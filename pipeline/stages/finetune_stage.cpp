@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/sha256.h"
+#include "pipeline/config/result_config.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/finetune/finetune.h"
@@ -34,22 +35,13 @@ std::string tokenizer_of(const Config& c) {
 // change the result (not where it is written, how often it is logged or saved, or how
 // it is launched), the seed and the training data's hash.
 std::string result_fingerprint(const Config& c, const std::string& instructions) {
-  Config copy = c;
-  FinetuneOptions& f = copy.finetune;
-  const FinetuneOptions defaults;
-  f.output = defaults.output;
-  f.ranks = defaults.ranks;
-  f.mpirun = defaults.mpirun;
-  f.val_every = defaults.val_every;
-  f.val_examples = defaults.val_examples;
-  f.log_every = defaults.log_every;
-  f.checkpoint_every = defaults.checkpoint_every;
-  f.keep_last = defaults.keep_last;
-  f.resume = defaults.resume;
-  f.allow_resume_mismatch = defaults.allow_resume_mismatch;
-  if (f.schedule != "cosine") f.steps = defaults.steps;  // extending a constant schedule is fine
-  std::string text = dump_config(copy, "model") + dump_config(copy, "lora") + dump_config(copy, "finetune");
-  text += "seed: " + std::to_string(c.run.seed) + "\n";
+  std::vector<std::string> excluded = {
+      "finetune.output", "finetune.ranks", "finetune.mpirun", "finetune.val_every", "finetune.val_examples",
+      "finetune.log_every", "finetune.checkpoint_every", "finetune.keep_last", "finetune.resume",
+      "finetune.allow_resume_mismatch"};
+  if (c.finetune.schedule != "cosine") excluded.push_back("finetune.steps");  // a constant schedule may be extended
+  std::string text = result_config_text(c, {"model", "lora", "finetune"}, excluded);
+  text += "run.seed: " + std::to_string(c.run.seed) + "\n";
   if (std::filesystem::is_regular_file(instructions))
     text += "instructions_sha256: " + sha256_file(instructions) + "\n";
   return text;
@@ -125,9 +117,11 @@ int run_finetune_stage(const Config& c, const StageArgs& args) {
     spdlog::info("finetune: the launcher started {} ranks (finetune.ranks {} applies only to "
                  "self-launch)", comm->size(), c.finetune.ranks);
   FinetuneResult r = run_finetune(make_job(c, args), *comm);
-  if (r.stopped_by_signal && comm->is_root())
-    spdlog::info("finetune: stopped by signal after step {}; resume with --resume auto", r.steps_done);
-  return 0;
+  if (!r.stopped_by_signal) return kExitOk;
+  if (comm->is_root())
+    spdlog::warn("finetune: stopped by a signal after step {}, checkpoint saved; run the same command "
+                 "again to resume (exit code {})", r.steps_done, kExitStopped);
+  return kExitStopped;
 }
 
 }  // namespace
@@ -141,7 +135,8 @@ Stage make_finetune_stage() {
       "`mpirun -np N motiongpt finetune --config FILE` (one rank per device), or set\n"
       "finetune.ranks and it launches mpirun itself. Writes <finetune.output>/: config.yaml,\n"
       "metrics.csv, checkpoints/step-NNNNNN/ (every finetune.checkpoint_every steps, at the\n"
-      "end and on SIGTERM/SIGINT, then exit 0) and adapter/ (PEFT layout) when done.\n"
+      "end and on SIGTERM/SIGINT, then exit 75: run again to resume) and adapter/ (PEFT\n"
+      "layout) when done.\n"
       "With --resume auto (the default) it continues bit-exactly from the newest valid\n"
       "checkpoint; a damaged one is skipped with a warning.";
   s.in_pipeline = true;

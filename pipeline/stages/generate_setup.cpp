@@ -6,7 +6,7 @@
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/instruct/conditions.h"
-#include "dataprep/instruct/example_rng.h"
+#include "core/random.h"
 
 namespace mg {
 
@@ -62,7 +62,7 @@ std::vector<PromptSpec> split_prompts(const Config& c, const GenerateJob& job) {
       p.text = m.caption_text[size_t(cap)];
       p.task = task;
       const int16_t* seq = codes.codes.data() + codes.offsets[size_t(s)];
-      ExampleRng rng(job.seed, {uint64_t(s), uint64_t(task), 99});
+      SplitMix64 rng(job.seed, {uint64_t(s), uint64_t(task), 99});
       for (int16_t v : choose_condition(task, seq, size_t(codes.length(s)), c.instruct, rng)) p.condition.push_back(v);
       if (task != TaskKind::T2M && p.condition.empty()) continue;
       prompts.push_back(std::move(p));

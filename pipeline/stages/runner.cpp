@@ -85,7 +85,12 @@ int run_pipeline(const Config& config, const PipelineRange& range) {
     auto t0 = std::chrono::steady_clock::now();
     int rc = s.run(config, StageArgs({}, s.flags));
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (rc != 0) {
+    if (rc == kExitStopped) {
+      spdlog::warn("{} stopped by a signal after {:.1f} s with its checkpoint saved; the pipeline stops "
+                   "here. Run the same `pipeline run` command again to resume it.", s.name, secs);
+      return rc;
+    }
+    if (rc != kExitOk) {
       spdlog::error("{} failed with exit code {} after {:.1f} s", s.name, rc, secs);
       return rc;
     }

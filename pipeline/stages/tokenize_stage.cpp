@@ -2,7 +2,7 @@
 
 #include "core/atomic_file.h"
 #include "pipeline/stages/stage_list.h"
-#include "trainer/vqvae/vqvae_codec.h"
+#include "trainer/vqvae/tokenize.h"
 
 namespace mg {
 

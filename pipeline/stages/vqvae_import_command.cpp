@@ -3,7 +3,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "pipeline/stages/stage_list.h"
-#include "trainer/vqvae/vqvae_codec.h"
+#include "trainer/vqvae/vqvae_import.h"
 
 namespace mg {
 

@@ -1,7 +1,27 @@
+#include "core/error.h"
+#include "pipeline/config/result_config.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/vqvae/vqvae_trainer.h"
 
 namespace mg {
+
+namespace {
+
+// Keys that cannot change the trained weights (logging, validation, checkpoint cadence,
+// resume handling). A resume also ignores vqvae.train.steps: the schedule does not
+// depend on it, so a run may be extended.
+const std::vector<std::string> kNotInResult = {
+    "vqvae.dir", "vqvae.weights", "vqvae.train.log_every", "vqvae.train.val_every",
+    "vqvae.train.val_max_clips", "vqvae.train.checkpoint_every", "vqvae.train.keep_checkpoints",
+    "vqvae.train.resume", "vqvae.train.allow_resume_mismatch"};
+
+std::string resume_fingerprint(const Config& c) {
+  std::vector<std::string> excluded = kNotInResult;
+  excluded.push_back("vqvae.train.steps");
+  return result_config_text(c, {"vqvae"}, excluded) + "run.seed: " + std::to_string(c.run.seed) + "\n";
+}
+
+}  // namespace
 
 Stage make_vqvae_train_stage() {
   Stage s;
@@ -14,11 +34,12 @@ Stage make_vqvae_train_stage() {
       "weights with the reference names at vqvae.weights. Validation (val split) reports\n"
       "feature reconstruction error, MPJPE in metres, codebook usage and perplexity.\n"
       "vqvae.train.vel_loss: velocity (default; SmoothL1 of frame differences) or\n"
-      "ric_positions (the reference's term over the root-relative positions slice).";
+      "ric_positions (the reference's term over the root-relative positions slice).\n"
+      "SIGTERM/SIGINT: the current step ends, a checkpoint is saved, exit 75; run the\n"
+      "same command again to resume (vqvae.train.resume: auto).";
   s.in_pipeline = true;
   s.sections = {"vqvae"};
-  s.flags = {{"resume", "auto (newest valid checkpoint, if any), none (start over), or a checkpoint dir",
-              true, "auto"},
+  s.flags = {{"resume", "auto | never | a checkpoint directory (default: vqvae.train.resume)", true, ""},
              {"stop-after", "stop after this step without exporting, as if killed (0 = off)", true, "0"}};
   s.inputs = [](const Config& c) { return std::vector<std::string>{c.in_work_dir(c.data.output)}; };
   s.outputs = [](const Config& c) { return std::vector<std::string>{c.in_work_dir(c.vqvae.weights)}; };
@@ -31,13 +52,18 @@ Stage make_vqvae_train_stage() {
     job.seed = uint64_t(c.run.seed);
     job.device = c.run.device;
     job.threads = c.run.threads;
-    job.resume = a.get("resume");
+    if (!a.get("resume").empty()) job.opts.train.resume = a.get("resume");
     job.stop_after = a.get_int("stop-after");
     job.config_yaml = dump_config(c);
+    job.fingerprint = resume_fingerprint(c);
     VqvaeTrainResult r = train_vqvae(job);
+    if (r.stopped_by_signal) {
+      spdlog::warn("vqvae-train: run the same command again to resume (exit code {})", kExitStopped);
+      return kExitStopped;
+    }
     spdlog::info("vqvae-train: steps {}..{}, last loss {:.4f}, val MPJPE {:.4f} m, codebook usage {:.1f}%",
                  r.first_step, r.last_step, r.last_loss, r.val.mpjpe_m, 100 * r.val.usage);
-    return 0;
+    return kExitOk;
   };
   return s;
 }

@@ -13,7 +13,7 @@ const std::vector<int16_t> kCodes = {10, 11, 12, 13, 14, 15, 16, 17, 18, 19};
 
 std::vector<int16_t> cond(TaskKind t, const InstructOptions& o, uint64_t seed = 1,
                           size_t length = kCodes.size()) {
-  ExampleRng rng(seed, {7});
+  SplitMix64 rng(seed, {7});
   return choose_condition(t, kCodes.data(), length, o, rng);
 }
 
@@ -40,7 +40,7 @@ TEST(Conditions, KeyPositionsAreUniformSortedAndDistinct) {
   std::map<size_t, int> sizes;
   std::vector<int> hits(10, 0);
   for (uint64_t seed = 0; seed < 3000; ++seed) {
-    ExampleRng rng(seed, {1});
+    SplitMix64 rng(seed, {1});
     std::vector<size_t> p = sample_key_positions(10, 3, 5, rng);
     ++sizes[p.size()];
     for (size_t i = 1; i < p.size(); ++i) ASSERT_LT(p[i - 1], p[i]);
@@ -66,19 +66,6 @@ TEST(Conditions, KeyCodesFollowPositionsAndSeed) {
   EXPECT_GT(distinct.size(), 10u);
   // Fewer codes than K: all of them.
   EXPECT_EQ(cond(TaskKind::Key, o, 3, 2), (std::vector<int16_t>{10, 11}));
-}
-
-TEST(ExampleRng, BelowIsInRangeAndKeyed) {
-  ExampleRng a(5, {1, 2}), b(5, {1, 2}), c(5, {2, 1}), d(6, {1, 2});
-  uint64_t x = a.next();
-  EXPECT_EQ(x, b.next());
-  EXPECT_NE(x, c.next());
-  EXPECT_NE(x, d.next());
-  for (int i = 0; i < 1000; ++i) {
-    EXPECT_LT(a.below(7), 7u);
-    int64_t v = a.between(3, 5);
-    EXPECT_TRUE(v >= 3 && v <= 5);
-  }
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "checkpoints/store/checkpoint_store.h"
 #include "core/atomic_file.h"
+#include "core/error.h"
 #include "core/sha256.h"
 #include "tests/common/test_env.h"
 #include "tests/trainer_finetune/tiny_run.h"
@@ -131,7 +132,8 @@ TEST_F(FinetuneRuns, ResumeAfterSigkillIsBitExact) {
   EXPECT_EQ(test::deterministic_metrics(metrics), test::deterministic_metrics(dir(ref) + "/metrics.csv"));
 }
 
-// SIGTERM to every rank, as Slurm does on preemption (np 1: the lone process).
+// SIGTERM to every rank, as Slurm does on preemption (np 1: the lone process): a
+// checkpoint at the stop step and exit kExitStopped, through mpirun too.
 void sigterm_then_resume(FinetuneRuns* t, int np, const std::string& name, const std::string& cfg,
                          const std::string& ref) {
   pid_t pid = test::spawn_logged(test::finetune_argv(np, cfg), t->dir(name + ".log"));
@@ -140,7 +142,7 @@ void sigterm_then_resume(FinetuneRuns* t, int np, const std::string& name, const
   ASSERT_TRUE(wait_until([&] { return test::last_metrics_step(metrics) >= 13; }, 120));
   if (np == 1) ::kill(pid, SIGTERM);
   for (pid_t rank : test::children_of(pid)) ::kill(rank, SIGTERM);
-  ASSERT_EQ(test::wait_for_exit(pid, 60), 0) << test::run_command("cat " + t->dir(name + ".log")).output;
+  ASSERT_EQ(test::wait_for_exit(pid, 60), kExitStopped) << test::run_command("cat " + t->dir(name + ".log")).output;
   const int64_t stopped = test::last_metrics_step(metrics);
   EXPECT_LT(stopped, 30);
   EXPECT_EQ(CheckpointStore::verify(t->ckpt(name, stopped)), "") << "no checkpoint at the stop step";
@@ -150,7 +152,7 @@ void sigterm_then_resume(FinetuneRuns* t, int np, const std::string& name, const
   EXPECT_EQ(test::deterministic_metrics(metrics), test::deterministic_metrics(t->dir(ref) + "/metrics.csv"));
 }
 
-TEST_F(FinetuneRuns, SigtermCheckpointsExitsZeroAndResumesExactly) {
+TEST_F(FinetuneRuns, SigtermCheckpointsExitsStoppedAndResumesExactly) {
   sigterm_then_resume(this, 1, "term_np1", config("term_np1", "  steps: 30\n  checkpoint_every: 10\n"), reference(1));
   sigterm_then_resume(this, 2, "term_np2", config("term_np2", "  steps: 30\n  checkpoint_every: 10\n"), reference(2));
 }

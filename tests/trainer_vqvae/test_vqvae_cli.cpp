@@ -144,6 +144,47 @@ TEST(VqvaeCli, SigkillThenResumeEqualsUninterruptedRun) {
   EXPECT_EQ(tensor_bytes(a + "/vqvae/vqvae.safetensors"), tensor_bytes(b + "/vqvae/vqvae.safetensors"));
 }
 
+// SIGTERM (Slurm's preemption): the step ends, a checkpoint is saved, exit 75; the same
+// command resumes and ends bit-identical to an uninterrupted run. Then the resume rules:
+// a logging-only change is no reason to refuse, a changed setting is refused by name,
+// and a run resumed at its end reports the real last values, not zeros.
+TEST(VqvaeCli, SigtermStopsWithACheckpointAndResumesExactly) {
+  test::TempDir dir("vqterm");
+  const std::string a = dir / "a", b = dir / "b";
+  const std::string ca = write_config(dir, a, 600), cb = write_config(dir, b, 600);
+  fs::create_directories(a);
+  auto r = test::run_command(cli("prepare --config " + ca));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  fs::create_directories(b);
+  fs::copy_file(a + "/motions.h5", b + "/motions.h5");
+  r = test::run_command(cli("vqvae-train --config " + ca));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string script = cli("vqvae-train --config " + cb) + " >" + (dir / "term.log") + " & pid=$!; "
+      "while ! grep -q 'step,' " + b + "/vqvae/metrics.csv 2>/dev/null || [ $(wc -l < " + b +
+      "/vqvae/metrics.csv) -lt 3 ]; do sleep 0.02; done; kill -TERM $pid; wait $pid; echo rc=$?";
+  r = test::run_command(script);
+  ASSERT_NE(r.output.find("rc=75"), std::string::npos) << r.output << test::run_command("cat " + (dir / "term.log")).output;
+  EXPECT_FALSE(fs::exists(b + "/vqvae/vqvae.safetensors"));
+  EXPECT_TRUE(fs::exists(b + "/vqvae/checkpoints/LATEST"));
+  r = test::run_command(cli("vqvae-train --config " + cb + " --set vqvae.train.log_every=25"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed from"), std::string::npos) << r.output;
+  EXPECT_EQ(tensor_bytes(a + "/vqvae/vqvae.safetensors"), tensor_bytes(b + "/vqvae/vqvae.safetensors"));
+
+  r = test::run_command(cli("vqvae-train --config " + cb + " --set vqvae.train.lr=0.002"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'vqvae.train.lr: 0.001', this run has 'vqvae.train.lr: 0.002'"), std::string::npos)
+      << r.output;
+
+  r = test::run_command(cli("vqvae-train --config " + cb));  // resumed at the end: nothing to train
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double mpjpe = last_val_mpjpe(b + "/vqvae/metrics.csv");
+  ASSERT_GT(mpjpe, 0);
+  char want[64];
+  std::snprintf(want, sizeof want, "val MPJPE %.4f m", mpjpe);
+  EXPECT_NE(r.output.find(want), std::string::npos) << r.output;
+}
+
 TEST(VqvaeCli, ImportRejectsCorruptFileAndWritesNothing) {
   test::TempDir dir("vqimp");
   const std::string cfg = write_config(dir, dir / "run", 10);

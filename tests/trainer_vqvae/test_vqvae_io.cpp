@@ -14,7 +14,9 @@
 #include "tests/common/test_env.h"
 #include "tests/trainer_vqvae/vqvae_test_util.h"
 #include "trainer/vqvae/motion_norm.h"
-#include "trainer/vqvae/vqvae_codec.h"
+#include "trainer/vqvae/decode.h"
+#include "trainer/vqvae/tokenize.h"
+#include "trainer/vqvae/vqvae_import.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/vqvae/vqvae_trainer.h"
 #include "trainer/vqvae/vqvae_weights.h"
@@ -59,6 +61,7 @@ VqvaeTrainJob tiny_job(const test::TempDir& dir, const std::string& motions, int
   t.keep_checkpoints = 2;
   j.seed = 11;
   j.threads = 1;
+  j.fingerprint = "vqvae.train.lr: 0.001\n";
   return j;
 }
 
@@ -159,10 +162,12 @@ TEST(VqvaeTrain, ResumeAfterStopIsBitIdentical) {
   // The checkpoints carry the quantizer EMA state (the reference loses it on resume).
   auto ck = SafetensorsFile::open(part.dir + "/checkpoints/step-003000/model.safetensors");
   EXPECT_NE(ck->find("vqvae.quantizer.code_count"), nullptr);
-  // A changed optimizer config is refused instead of silently continued.
-  part.opts.train.lr = 5e-4;
+  // A changed setting (the stage's fingerprint line) is refused, naming it, instead of
+  // silently continued; the CLI test changes the config itself.
+  part.fingerprint = "vqvae.train.lr: 0.0005\n";
   std::string e = error_of([&] { train_vqvae(part); });
-  EXPECT_NE(e.find("different"), std::string::npos) << e;
+  EXPECT_NE(e.find("settings changed"), std::string::npos) << e;
+  EXPECT_NE(e.find("vqvae.train.lr: 0.0005"), std::string::npos) << e;
 }
 
 // MPJPE of the "mean pose" prediction (every frame = the dataset Mean) on the clips.

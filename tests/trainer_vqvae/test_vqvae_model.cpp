@@ -12,7 +12,6 @@
 #include "tests/trainer_vqvae/vqvae_test_util.h"
 #include "trainer/vqvae/motion_norm.h"
 #include "trainer/vqvae/vqvae_model.h"
-#include "trainer/vqvae/vqvae_train_state.h"
 #include "trainer/vqvae/vqvae_weights.h"
 #include "trainer/vqvae/window_sampler.h"
 
@@ -151,25 +150,6 @@ TEST(VqvaeModel, DeterministicGivenSeed) {
     }
   }
   for (const auto& w : late) EXPECT_LE(w.offset + 16, std::vector<int64_t>({70, 16, 40})[w.clip]);
-}
-
-TEST(VqvaeSchedule, WarmupThenMultiStepByHand) {
-  const std::vector<int> ms = {201000};
-  EXPECT_DOUBLE_EQ(vqvae_lr_at(1, 2e-4, 1000, ms, 0.05), 2e-4 * 2 / 1001);
-  EXPECT_DOUBLE_EQ(vqvae_lr_at(999, 2e-4, 1000, ms, 0.05), 2e-4 * 1000 / 1001);
-  EXPECT_DOUBLE_EQ(vqvae_lr_at(150000, 2e-4, 1000, ms, 0.05), 2e-4 * 1000 / 1001);
-  EXPECT_DOUBLE_EQ(vqvae_lr_at(201000, 2e-4, 1000, ms, 0.05), 2e-4 * 1000 / 1001 * 0.05);
-  EXPECT_DOUBLE_EQ(vqvae_lr_at(5, 1e-3, 0, {}, 0.05), 1e-3);
-}
-
-// One AdamW step by hand: g = 0.5, lr 0.1, betas (0.9, 0.99): m = 0.05, v = 0.0025,
-// m_hat / (sqrt(v_hat) + eps) = 0.5 / 0.5 = 1 -> p = p*(1 - lr*wd) - 0.1.
-TEST(VqvaeAdamW, OneStepByHand) {
-  auto p = torch::ones({1}).requires_grad_();
-  AdamW opt({{"p", p}}, 0.9, 0.99, 1e-8, 0.1);
-  (p * 0.5).sum().backward();
-  opt.step(1, 0.1);
-  EXPECT_NEAR(p.item<double>(), 1.0 * (1 - 0.01) - 0.1, 1e-6);
 }
 
 TEST(VqvaeModel, FixtureClipEncodeDecode) {

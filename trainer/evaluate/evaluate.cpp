@@ -7,27 +7,22 @@
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/instruct/conditions.h"
-#include "dataprep/instruct/example_rng.h"
+#include "core/random.h"
 #include "trainer/evaluate/evaluate_items.h"
 #include "trainer/evaluate/metrics.h"
 #include "trainer/evaluate/pose_consistency.h"
 #include "trainer/evaluate/report.h"
 #include "trainer/vqvae/motion_norm.h"
-#include "trainer/vqvae/vqvae_codec.h"
+#include "trainer/vqvae/decode.h"
 
 namespace mg {
 namespace {
 
 // The reference's fallback for an answer without codes (section 6): code 1 repeated.
 std::vector<float> features_or_fallback(const SampleResult& r, const EvaluateJob& job,
-                                        int64_t& frames) {
+                                        const MotionDecoder& decoder, int64_t& frames) {
   std::vector<float> f = r.features;
-  if (f.empty()) {
-    DecodedMotion m = decode_motion(job.generate.vqvae_weights, job.generate.vqvae,
-                                    std::vector<int64_t>(size_t(job.generate.opts.max_codes), 1),
-                                    job.generate.mean, job.generate.std, job.generate.device);
-    f = std::move(m.features);
-  }
+  if (f.empty()) f = decoder.decode(std::vector<int64_t>(size_t(job.generate.opts.max_codes), 1)).features;
   const int dim = int(job.generate.mean.size());
   frames = int64_t(f.size()) / dim;
   normalize_rows(f.data(), frames, dim, job.generate.mean, job.generate.std);
@@ -68,10 +63,11 @@ EvaluateReport run_evaluate(const EvaluateJob& job) {
   EvaluateReport report;
   report.items = int64_t(items.size());
   report.repeats = job.opts.repeats;
+  const MotionDecoder decoder(job.generate.vqvae_weights, job.generate.vqvae, job.generate.mean,
+                              job.generate.std, job.generate.device);
   std::vector<std::vector<float>> vq_floor(items.size());
   for (size_t i = 0; i < items.size(); ++i) {
-    DecodedMotion m = decode_motion(job.generate.vqvae_weights, job.generate.vqvae, items[i].codes,
-                                    job.generate.mean, job.generate.std, job.generate.device);
+    DecodedMotion m = decoder.decode(items[i].codes);
     vq_floor[i] = m.features;
     normalize_rows(vq_floor[i].data(), m.frames, dim, job.generate.mean, job.generate.std);
   }
@@ -81,7 +77,7 @@ EvaluateReport run_evaluate(const EvaluateJob& job) {
     for (size_t i = 0; i < items.size(); ++i) {
       prompts.push_back({"i" + std::to_string(i) + "_text", items[i].caption, TaskKind::T2M, {}});
       for (TaskKind t : tasks) {
-        ExampleRng rng(job.generate.seed + uint64_t(rep), {uint64_t(i), uint64_t(t)});
+        SplitMix64 rng(job.generate.seed + uint64_t(rep), {uint64_t(i), uint64_t(t)});
         std::vector<int16_t> c16(items[i].codes.begin(), items[i].codes.end());
         std::vector<size_t> pos;
         if (t == TaskKind::Key) pos = sample_key_positions(c16.size(), job.instruct.key_min, job.instruct.key_max, rng);
@@ -101,12 +97,12 @@ EvaluateReport run_evaluate(const EvaluateJob& job) {
       FeatureSeq floor{vq_floor[i].data(), int64_t(vq_floor[i].size()) / dim, dim};
       int64_t tf = 0;
       const SampleResult& text_only = results[i * stride];
-      std::vector<float> text_feats = features_or_fallback(text_only, job, tf);
+      std::vector<float> text_feats = features_or_fallback(text_only, job, decoder, tf);
       FeatureSeq text_seq{text_feats.data(), tf, dim};
       for (size_t k = 0; k < tasks.size(); ++k) {
         const SampleResult& r = results[i * stride + 1 + k];
         int64_t gf = 0;
-        std::vector<float> g = features_or_fallback(r, job, gf);
+        std::vector<float> g = features_or_fallback(r, job, decoder, gf);
         const auto& key_pos = keys[i * tasks.size() + k];
         PoseError c = task_error(tasks[k], {g.data(), gf, dim}, gt, key_pos);
         PoseError t = task_error(tasks[k], text_seq, gt, key_pos);

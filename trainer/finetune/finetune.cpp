@@ -11,18 +11,20 @@
 #include "checkpoints/store/checkpoint_store.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/sha256.h"
-#include "trainer/finetune/adamw.h"
-#include "trainer/finetune/checkpoint_io.h"
+#include "trainer/distributed/run_agreed.h"
 #include "trainer/finetune/finetune_setup.h"
-#include "trainer/finetune/flat_lora.h"
-#include "trainer/finetune/metrics_log.h"
 #include "trainer/finetune/micro_batch.h"
 #include "trainer/finetune/sampler.h"
-#include "trainer/finetune/schedule.h"
-#include "trainer/finetune/stop_signal.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/llama/peft_adapter.h"
+#include "trainer/training/adamw.h"
+#include "trainer/training/flat_gradients.h"
+#include "trainer/training/lr_schedule.h"
+#include "trainer/training/metrics_csv.h"
+#include "trainer/training/resume.h"
+#include "trainer/training/stop_signal.h"
+#include "trainer/training/tensor_file.h"
+#include "trainer/training/trainer_state.h"
 
 namespace mg {
 
@@ -41,10 +43,27 @@ struct StepOutcome {
   bool stop = false;         // some rank got SIGTERM/SIGINT
 };
 
-std::vector<FlatParam> layout_of(const FlatLora& flat) {
-  std::vector<FlatParam> out;
-  for (const auto& s : flat.slots()) out.push_back({s.name, s.shape, s.offset, s.numel});
-  return out;
+constexpr const char* kRecipe = "finetune";
+
+// metrics.csv columns: step is 1-based; val_loss empty between validations; the time
+// columns differ between a resumed and an uninterrupted run, the others do not.
+const std::vector<std::string> kMetricColumns = {"step", "loss", "val_loss", "lr", "grad_norm",
+                                                 "tokens_per_s", "elapsed_s", "step_s", "allreduce_s"};
+
+// The settings that decide the result: the stage's text plus the world size (dropout
+// streams are per rank).
+std::string run_fingerprint(const FinetuneJob& job, int world_size) {
+  return job.fingerprint + "world_size: " + std::to_string(world_size) + "\n";
+}
+
+LrSchedule schedule_of(const FinetuneOptions& o) {
+  LrSchedule s;
+  s.lr = o.lr;
+  s.min_lr = o.min_lr;
+  s.warmup_steps = o.warmup_steps;
+  s.total_steps = o.steps;
+  s.decay = parse_decay(o.schedule, "finetune.schedule");
+  return s;
 }
 
 class Trainer {
@@ -68,16 +87,16 @@ class Trainer {
   FinetuneInputs& in_;
   LlamaModel& model_;
   const InstructionSplit& train_;
-  FlatLora flat_;
-  std::vector<FlatParam> layout_;
+  std::vector<std::pair<std::string, torch::Tensor>> lora_;  // the trainable tensors (PEFT names)
+  FlatGradients grads_;
   EpochSampler sampler_;
   AdamW adam_;
   LrSchedule schedule_;
   torch::Device device_;
   LossOn loss_on_;
   CheckpointStore store_;
-  std::vector<float> params_;  // (n) fp32 master copy of the LoRA parameters
   std::vector<float> sync_;    // (n + kExtras) gradient sync buffer, allocated once
+  std::string fingerprint_;
   TrainerState state_;
   bool resumed_ = false;
   std::string last_checkpoint_;
@@ -103,34 +122,33 @@ SamplerOptions sampler_options(const FinetuneJob& job, const Communicator& comm)
 Trainer::Trainer(const FinetuneJob& job, Communicator& comm, FinetuneInputs& in)
     : job_(job), o_(job.options), comm_(comm), in_(in), model_(*in.llama.model),
       train_(in.data.splits.at(job.options.train_split)),
-      flat_(in.llama.model->lora_parameters()), layout_(layout_of(flat_)),
+      lora_(in.llama.model->lora_parameters()), grads_(lora_),
       sampler_(split_lengths(train_), sampler_options(job, comm)),
-      adam_(flat_.size(), {o_.beta1, o_.beta2, o_.eps, o_.weight_decay}),
-      schedule_{o_.lr, o_.min_lr, o_.warmup_steps, o_.steps, o_.schedule == "cosine"},
+      adam_(lora_, {o_.beta1, o_.beta2, o_.eps, o_.weight_decay}),
+      schedule_(schedule_of(o_)),
       device_(in.llama.model->device()), loss_on_(o_.loss_on == "all" ? LossOn::All : LossOn::Response),
       store_(checkpoints_dir(job.output_dir), o_.keep_last),
-      params_(flat_.size()), sync_(flat_.size() + kExtras) {
-  flat_.read_params(params_.data());
+      sync_(grads_.size() + kExtras), fingerprint_(run_fingerprint(job, comm.size())) {
+  state_.recipe = kRecipe;
   state_.world_size = comm.size();
-  state_.global_batch = o_.global_batch;
-  state_.micro_batch = o_.micro_batch;
-  state_.seed = job.seed;
-  state_.config = job.fingerprint;
-  state_.config_sha256 = sha256_hex(job.fingerprint);
+  state_.fingerprint = fingerprint_;
 }
 
 void Trainer::resume() {
-  std::optional<std::string> dir = choose_resume_checkpoint(job_, comm_);
+  std::optional<std::string> dir = choose_checkpoint(parse_resume_policy(o_.resume, "finetune.resume"), store_,
+                                                     "finetune.resume", comm_);
   if (!dir) return;
-  CheckpointContents c = read_checkpoint_files(*dir, layout_);
-  check_resume_compatible(c.state, job_, comm_.size(), *dir);
-  adam_.restore(c.adam_steps, c.exp_avg.data(), c.exp_avg_sq.data(), c.exp_avg.size());
-  params_ = std::move(c.params);
-  flat_.write_params(params_.data());
-  const TrainerState saved = c.state;
+  const std::string state_path = *dir + "/trainer_state.json";
+  const TrainerState saved = TrainerState::from_json(read_file(state_path), state_path);
+  check_resumable(saved, kRecipe, fingerprint_, o_.allow_resume_mismatch, *dir, "finetune.resume");
+  const auto meta = load_tensors(*dir + "/adapter.safetensors", lora_);
+  if (metadata_int(meta, "step", *dir + "/adapter.safetensors") != saved.step)
+    throw bad_input("adapter step differs from trainer_state.json").file(*dir + "/adapter.safetensors");
+  adam_.load(*dir + "/optimizer.safetensors");
   state_.step = saved.step;
   state_.elapsed_s = saved.elapsed_s;
-  state_.tokens_seen = saved.tokens_seen;
+  state_.items_seen = saved.items_seen;
+  state_.last = saved.last;
   resumed_ = true;
   last_checkpoint_ = *dir;
   spdlog::info("finetune: resumed from {} at step {} of {}", *dir, state_.step, o_.steps);
@@ -151,8 +169,8 @@ StepOutcome Trainer::train_step(int64_t step) {
     loss_sum += loss.item<double>();
     loss_tokens += mb.loss_tokens;
   }
-  const size_t n = flat_.size();
-  flat_.read_grads(sync_.data());
+  const size_t n = grads_.size();
+  grads_.gather(sync_.data());
   sync_[n + kLossTokens] = float(loss_tokens);
   sync_[n + kLossSum] = float(loss_sum);
   sync_[n + kRealTokens] = float(real_tokens);
@@ -168,7 +186,7 @@ StepOutcome Trainer::train_step(int64_t step) {
 }
 
 void Trainer::apply_update(int64_t step, StepOutcome& out) {
-  const size_t n = flat_.size();
+  const size_t n = grads_.size();
   const float tokens = sync_[n + kLossTokens];
   if (!(tokens > 0.0f))
     throw bad_input("optimizer step " + std::to_string(step) + " has no loss tokens")
@@ -181,9 +199,9 @@ void Trainer::apply_update(int64_t step, StepOutcome& out) {
   if (o_.grad_clip > 0 && out.grad_norm > o_.grad_clip)
     scale(sync_.data(), n, float(o_.grad_clip / (out.grad_norm + 1e-6)));
   out.lr = schedule_.at(step);
-  adam_.step(params_.data(), sync_.data(), out.lr);
-  flat_.write_params(params_.data());
-  flat_.zero_grads();
+  grads_.scatter(sync_.data());
+  adam_.step(out.lr);
+  grads_.zero();
 }
 
 std::optional<double> Trainer::validate() {
@@ -213,7 +231,7 @@ void Trainer::log_progress(const StepOutcome& s, const std::optional<double>& va
   const double eta_s = per_step * double(o_.steps - state_.step);
   spdlog::info("step {}/{} loss {:.4f}{} lr {:.3e} grad_norm {:.3f} | {:.0f} tokens/s | ETA {:.0f} min {:02.0f} s",
                state_.step, o_.steps, s.loss, val ? fmt::format(" val_loss {:.4f}", *val) : "", s.lr,
-               s.grad_norm, double(state_.tokens_seen) / std::max(1e-9, state_.elapsed_s),
+               s.grad_norm, double(state_.items_seen) / std::max(1e-9, state_.elapsed_s),
                std::floor(eta_s / 60), std::fmod(eta_s, 60.0));
 }
 
@@ -222,7 +240,9 @@ void Trainer::save() {
   const auto t0 = Clock::now();
   if (comm_.is_root())
     last_checkpoint_ = store_.save(state_.step, [&](const std::string& dir) {
-      write_checkpoint_files(dir, layout_, params_.data(), adam_, state_);
+      save_tensors(dir + "/adapter.safetensors", lora_, {{"step", std::to_string(state_.step)}});
+      adam_.save(dir + "/optimizer.safetensors");
+      write_file_atomically(dir + "/trainer_state.json", state_.to_json());
     });
   comm_.barrier();  // no rank runs ahead of a checkpoint it might need
   if (comm_.is_root()) spdlog::info("finetune: checkpoint {} ({:.2f} s)", last_checkpoint_, seconds_since(t0));
@@ -230,12 +250,13 @@ void Trainer::save() {
 
 FinetuneResult Trainer::run() {
   const bool root = comm_.is_root();
-  std::unique_ptr<MetricsLog> metrics;
+  std::unique_ptr<MetricsCsv> metrics;
   if (root) {
-    metrics = std::make_unique<MetricsLog>(job_.output_dir + "/metrics.csv", resumed_ ? state_.step : -1);
+    metrics = std::make_unique<MetricsCsv>(job_.output_dir + "/metrics.csv", kMetricColumns,
+                                           resumed_ ? state_.step : -1);
     spdlog::info("finetune: {} ranks x {} micro-batches of {} = global batch {}; {} LoRA parameters; "
                  "loss on {}", comm_.size(), sampler_.accumulation_steps(), o_.micro_batch,
-                 o_.global_batch, flat_.size(), o_.loss_on);
+                 o_.global_batch, grads_.size(), o_.loss_on);
   }
   FinetuneResult result;
   const auto start = Clock::now();
@@ -245,14 +266,16 @@ FinetuneResult Trainer::run() {
     const auto t0 = Clock::now();
     StepOutcome s = train_step(state_.step);
     ++state_.step;
-    state_.tokens_seen += s.real_tokens;
+    state_.items_seen += s.real_tokens;
     state_.elapsed_s = elapsed_before + seconds_since(start);
     std::optional<double> val;
     if (o_.val_every > 0 && state_.step % o_.val_every == 0) val = validate();
     const double step_s = seconds_since(t0);
     const bool at_end = state_.step == o_.steps;
+    state_.last["loss"] = s.loss;
+    if (val) state_.last["val_loss"] = *val;
     if (root) {
-      metrics->append({state_.step, s.loss, s.lr, s.grad_norm, val, double(s.real_tokens) / step_s,
+      metrics->append({double(state_.step), s.loss, val, s.lr, s.grad_norm, double(s.real_tokens) / step_s,
                        state_.elapsed_s, step_s, s.allreduce_s});
       if (state_.step % o_.log_every == 0 || at_end || val) log_progress(s, val, first_step, start);
     }
@@ -265,6 +288,7 @@ FinetuneResult Trainer::run() {
   }
   result.steps_done = state_.step;
   result.last_checkpoint = last_checkpoint_;
+  result.last = state_.last;
   return result;
 }
 

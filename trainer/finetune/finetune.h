@@ -1,6 +1,8 @@
 #pragma once
-// The fine-tuning recipe (`motiongpt finetune`, DESIGN.md section 4): LoRA on a frozen
-// LLaMA over instructions.h5, data-parallel over the ranks of a Communicator.
+// The fine-tuning recipe (`motiongpt finetune`, docs/architecture.md#distributed-training):
+// LoRA on a frozen LLaMA over instructions.h5, data-parallel over the ranks of a
+// Communicator. Its building blocks (AdamW, schedule, trainer state, resume policy,
+// metrics.csv, flat gradients, stop signal) are trainer/training's.
 //   setup    check every input on every rank before any compute (bad input: exit 2 on
 //            all ranks), load the base model + LoRA, pick the checkpoint to resume
 //   loop     per step: reseed dropout, forward/backward over this rank's micro-batches,
@@ -8,8 +10,11 @@
 //            divide by the global loss-token count, clip, AdamW, log, validate, save
 //   save     checkpoints every N steps, at the end, and after SIGTERM/SIGINT; then the
 //            final adapter in PEFT layout
+// Checkpoint files: adapter.safetensors (LoRA tensors by PEFT name, metadata step),
+// optimizer.safetensors (AdamW moments), trainer_state.json (docs/formats.md#checkpoints).
 // Run directory (job.output_dir): config.yaml, metrics.csv, checkpoints/, adapter/.
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "trainer/distributed/communicator.h"
@@ -31,13 +36,15 @@ struct FinetuneJob {
   int threads = 0;                // intra-op threads per rank; 0 = cores / ranks per node
   int64_t seed = 0;
   std::string config_yaml;        // the resolved config, saved as config.yaml
-  // The settings that decide the result, as text: a resume refuses a checkpoint whose
-  // fingerprint differs (unless options.allow_resume_mismatch).
+  // The settings that decide the result, one "key: value" line each: a resume refuses a
+  // checkpoint whose fingerprint differs (unless options.allow_resume_mismatch). The
+  // recipe adds the world size.
   std::string fingerprint;
 };
 
 struct FinetuneResult {
   int64_t steps_done = 0;          // optimizer steps completed (including resumed ones)
+  std::map<std::string, double> last;  // the last logged metrics (loss, val_loss)
   bool stopped_by_signal = false;  // ended early after SIGTERM/SIGINT, checkpoint saved
   std::string last_checkpoint;     // directory of the newest checkpoint
   std::string adapter_dir;         // PEFT export (only when the run completed)

@@ -1,10 +1,7 @@
 #include "trainer/finetune/finetune_setup.h"
 
-#include <spdlog/spdlog.h>
-
 #include <filesystem>
 
-#include "checkpoints/store/checkpoint_store.h"
 #include "core/error.h"
 #include "core/sha256.h"
 #include "trainer/finetune/sampler.h"
@@ -73,77 +70,6 @@ FinetuneInputs load_finetune_inputs(const FinetuneJob& job, int world_size) {
                     config.vocab_size, job.instructions_path, o.val_split);
   in.llama = load_llama(job.model_dir, job.model, &job.lora, job.device);
   return in;
-}
-
-void run_agreed(Communicator& comm, const std::function<void()>& fn) {
-  int64_t code = 0;
-  std::optional<Error> mine;
-  try {
-    fn();
-  } catch (const Error& e) {
-    mine = e;
-    code = e.exit_code();
-  } catch (const std::exception& e) {
-    mine = internal_error(e.what());
-    code = 1;
-  }
-  comm.allreduce_max(&code, 1);
-  if (mine) throw *mine;
-  if (code == 2) throw bad_input("another rank rejected the input (see its message)");
-  if (code != 0) throw internal_error("another rank failed during setup (see its message)");
-}
-
-std::optional<std::string> choose_resume_checkpoint(const FinetuneJob& job, Communicator& comm) {
-  std::string chosen;
-  int64_t failed = 0;
-  std::string reason;
-  if (comm.is_root()) {
-    CheckpointStore store(checkpoints_dir(job.output_dir), job.options.keep_last);
-    const std::string& r = job.options.resume;
-    if (r == "auto") {
-      chosen = store.latest_valid().value_or("");
-    } else if (r == "never") {
-      if (!store.list().empty()) {
-        failed = 1;
-        reason = "the run directory already has checkpoints and finetune.resume is 'never'";
-      }
-    } else {
-      reason = CheckpointStore::verify(r);
-      failed = reason.empty() ? 0 : 1;
-      chosen = r;
-    }
-  }
-  broadcast_int64(comm, failed);
-  broadcast_string(comm, reason);
-  if (failed)
-    throw bad_input(reason).field("finetune.resume").file(job.options.resume == "never" ? job.output_dir : job.options.resume)
-        .hint("use --resume auto to continue, or a new finetune.output to start over");
-  broadcast_string(comm, chosen);
-  if (chosen.empty()) return std::nullopt;
-  return chosen;
-}
-
-void check_resume_compatible(const TrainerState& saved, const FinetuneJob& job, int world_size,
-                             const std::string& dir) {
-  const FinetuneOptions& o = job.options;
-  std::string problem;
-  if (saved.world_size != world_size)
-    problem = "it was made with " + std::to_string(saved.world_size) + " ranks, this job has " +
-              std::to_string(world_size) + " (dropout streams differ: not bit-exact)";
-  else if (saved.global_batch != o.global_batch || saved.micro_batch != o.micro_batch)
-    problem = "its global/micro batch " + std::to_string(saved.global_batch) + "/" +
-              std::to_string(saved.micro_batch) + " differ from the config's";
-  else if (saved.seed != job.seed)
-    problem = "its seed " + std::to_string(saved.seed) + " differs from run.seed " + std::to_string(job.seed);
-  else if (saved.config_sha256 != sha256_hex(job.fingerprint))
-    problem = "the config changed: " + first_difference(saved.config, job.fingerprint);
-  if (problem.empty()) return;
-  if (o.allow_resume_mismatch) {
-    spdlog::warn("resuming from {} although {} (allow_resume_mismatch)", dir, problem);
-    return;
-  }
-  throw bad_input("cannot resume: " + problem).file(dir).field("finetune.resume")
-      .hint("restore the original settings, start a new finetune.output, or pass --allow-resume-mismatch");
 }
 
 std::string checkpoints_dir(const std::string& output_dir) { return output_dir + "/checkpoints"; }

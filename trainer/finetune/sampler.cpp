@@ -5,31 +5,9 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/random.h"
 
 namespace mg {
-
-uint64_t mix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-std::vector<int64_t> epoch_permutation(int64_t n, uint64_t seed, int64_t epoch) {
-  std::vector<int64_t> perm(static_cast<size_t>(n));
-  std::iota(perm.begin(), perm.end(), int64_t(0));
-  uint64_t state = mix64(seed ^ mix64(uint64_t(epoch) + 0x5851f42d4c957f2dULL));
-  auto next = [&state] { state += 0x9e3779b97f4a7c15ULL; return mix64(state); };
-  for (int64_t i = n - 1; i > 0; --i) {
-    // Unbiased draw in [0, i] by rejection of the incomplete last block.
-    const uint64_t bound = uint64_t(i) + 1;
-    const uint64_t limit = UINT64_MAX - UINT64_MAX % bound;
-    uint64_t r;
-    do r = next(); while (r >= limit);
-    std::swap(perm[size_t(i)], perm[size_t(r % bound)]);
-  }
-  return perm;
-}
 
 int accumulation_steps_for(int global_batch, int micro_batch, int world_size) {
   const int64_t per_pass = int64_t(micro_batch) * world_size;

@@ -18,6 +18,8 @@
 #include <map>
 #include <vector>
 
+#include "core/random.h"
+
 namespace mg {
 
 struct SamplerOptions {
@@ -57,12 +59,5 @@ class EpochSampler {
 // The accumulation steps for a configuration, or a mg::Error (BadInput) naming
 // finetune.global_batch with a hint listing valid values. Used to check before compute.
 int accumulation_steps_for(int global_batch, int micro_batch, int world_size);
-
-// Fisher-Yates permutation of 0..n-1 from a splitmix64 stream seeded by (seed, epoch):
-// identical on every platform and standard library (std::shuffle is not).
-std::vector<int64_t> epoch_permutation(int64_t n, uint64_t seed, int64_t epoch);
-
-// splitmix64 finaliser: mixes a 64-bit value into a well-spread one.
-uint64_t mix64(uint64_t x);
 
 }  // namespace mg

@@ -14,7 +14,7 @@
 #include "trainer/generate/token_generator.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/llama/peft_adapter.h"
-#include "trainer/vqvae/vqvae_codec.h"
+#include "trainer/vqvae/decode.h"
 
 namespace mg {
 namespace {
@@ -91,9 +91,10 @@ std::vector<SampleResult> run_generate(const GenerateJob& job, const std::vector
       if (int64_t(r.codes.size()) > job.opts.max_codes) r.codes.resize(size_t(job.opts.max_codes));
     }
   }
+  const MotionDecoder decoder(job.vqvae_weights, job.vqvae, job.mean, job.std, job.device);
   for (SampleResult& r : results) {
     if (!r.codes.empty()) {
-      DecodedMotion m = decode_motion(job.vqvae_weights, job.vqvae, r.codes, job.mean, job.std, job.device);
+      DecodedMotion m = decoder.decode(r.codes);
       r.features = std::move(m.features);
       r.joints = std::move(m.positions);
     }

@@ -6,22 +6,10 @@
 #include "core/error.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/llama/peft_adapter.h"
+#include "trainer/runtime/device.h"
 
 namespace mg {
 namespace {
-
-torch::Device parse_device(const std::string& name) {
-  try {
-    torch::Device dev(name);
-    if (dev.is_cuda() && !torch::cuda::is_available())
-      throw bad_input("device '" + name + "' requested but CUDA is not available").field("run.device")
-          .hint("this libtorch build or machine has no GPU; use cpu");
-    if (!dev.is_cpu() && !dev.is_cuda()) throw bad_input("device must be cpu or cuda").field("run.device");
-    return dev;
-  } catch (const c10::Error&) {
-    throw bad_input("unknown device '" + name + "'").field("run.device").hint("cpu, cuda or cuda:N");
-  }
-}
 
 // "auto" -> nullopt (keep each tensor's own dtype).
 c10::optional<torch::ScalarType> parse_dtype_option(const std::string& v, const char* field) {
@@ -85,7 +73,7 @@ LoadedLlama load_llama(const std::string& hf_dir, const ModelOptions& m, const L
                        const std::string& device) {
   LoadedLlama out;
   out.config = read_llama_config(hf_dir);
-  const torch::Device dev = parse_device(device);
+  const torch::Device dev = resolve_device(device);
   const auto storage = parse_dtype_option(m.weights_dtype, "model.weights_dtype");
   const auto compute_req = parse_dtype_option(m.compute_dtype, "model.compute_dtype");
   auto ws = std::make_shared<WeightSet>(WeightSet::open_dir(hf_dir));

@@ -2,6 +2,7 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include "core/random.h"
 #include "trainer/vqvae/winograd_conv1d.h"
 
 #include <algorithm>
@@ -49,14 +50,6 @@ torch::Tensor UpStackImpl::forward(torch::Tensor x) {
 void set_winograd(Vqvae& model, bool on) {
   for (const auto& m : model->modules())
     if (auto* c = m->as<VqConv1dImpl>()) c->winograd = on;
-}
-
-uint64_t mix_seed(uint64_t seed, uint64_t stream) {
-  // splitmix64 of the pair: distinct, well-spread seeds for each (seed, stream).
-  uint64_t z = seed + 0x9e3779b97f4a7c15ull * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
 }
 
 ResConv1DBlockImpl::ResConv1DBlockImpl(int width, int dilation) {
@@ -180,14 +173,14 @@ VqForward VqvaeImpl::forward(const torch::Tensor& x, uint64_t noise_seed) {
   const int64_t len = z.size(2);
   auto flat = z.permute({0, 2, 1}).reshape({-1, opts.code_dim});    // (N*L, D) sample-major
   if (is_training() && !quantizer->initialized)
-    quantizer->init_codebook(flat.detach(), mix_seed(noise_seed, 1));
+    quantizer->init_codebook(flat.detach(), seed_for(noise_seed, {1}));
   VqForward out;
   auto codes = quantizer->nearest(flat.detach());                   // (N*L)
   auto xq = quantizer->codebook.index_select(0, codes);             // (N*L, D), pre-update codebook
   if (is_training()) {
     out.perplexity = quantizer->perplexity(codes);
     xq = xq.clone();  // the EMA update below rewrites the codebook in place
-    quantizer->ema_update(flat.detach(), codes, mix_seed(noise_seed, 2));
+    quantizer->ema_update(flat.detach(), codes, seed_for(noise_seed, {2}));
   }
   out.commit = torch::mse_loss(flat, xq.detach());
   auto st = flat + (xq - flat).detach();                            // straight-through

@@ -134,9 +134,6 @@ TORCH_MODULE(Vqvae);
 // Winograd convolutions in training on (the default) or off (torch::conv1d everywhere).
 void set_winograd(Vqvae& model, bool on);
 
-// A well-mixed seed for random stream `stream` of `seed` (splitmix64).
-uint64_t mix_seed(uint64_t seed, uint64_t stream);
-
 // Reference names ("vqvae." + parameters, then the codebook) in registration order.
 std::vector<std::pair<std::string, torch::Tensor>> vqvae_named_tensors(Vqvae& model);
 

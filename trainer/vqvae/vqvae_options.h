@@ -54,6 +54,8 @@ struct VqvaeTrainOptions {
   int val_max_clips = 256;    // val clips used (first ones in split order; 0 = all)
   int checkpoint_every = 1000;
   int keep_checkpoints = 3;
+  std::string resume = "auto";       // auto (newest valid checkpoint, if any) | never | <dir>
+  bool allow_resume_mismatch = false;  // resume even if the settings differ
 };
 
 struct VqvaeOptions {

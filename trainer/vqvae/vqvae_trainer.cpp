@@ -12,12 +12,19 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/random.h"
 #include "core/sha256.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/motion/recovery.h"
+#include "trainer/runtime/device.h"
+#include "trainer/training/adamw.h"
+#include "trainer/training/lr_schedule.h"
+#include "trainer/training/metrics_csv.h"
+#include "trainer/training/resume.h"
+#include "trainer/training/stop_signal.h"
+#include "trainer/training/trainer_state.h"
 #include "trainer/vqvae/motion_norm.h"
 #include "trainer/vqvae/vqvae_model.h"
-#include "trainer/vqvae/vqvae_train_state.h"
 #include "trainer/vqvae/vqvae_weights.h"
 #include "trainer/vqvae/window_sampler.h"
 
@@ -62,20 +69,26 @@ TrainData load_data(const VqvaeTrainJob& job) {
   return d;
 }
 
-// What must be equal for a checkpoint to be continued by this run.
-std::string fingerprint(const VqvaeTrainJob& job, const TrainData& d) {
-  const auto& m = job.opts.model;
-  const auto& t = job.opts.train;
-  std::string s = "vqvae-train v1 seed " + std::to_string(job.seed) + " dim " +
-                  std::to_string(d.m.feature_dim) + " motions " + d.sha256;
-  for (int v : {m.nb_code, m.code_dim, m.width, m.depth, m.down_t, m.stride_t, m.dilation_growth,
-                int(m.reverse_dilation), t.batch, t.window, t.warmup_steps})
-    s += " " + std::to_string(v);
-  for (double v : {m.mu, t.lr, t.beta1, t.beta2, t.eps, t.weight_decay, t.gamma, t.commit_weight,
-                   t.vel_weight})
-    s += " " + std::to_string(v);
-  for (int v : t.milestones) s += " m" + std::to_string(v);
-  return sha256_hex(s + " " + t.vel_loss);
+constexpr const char* kRecipe = "vqvae-train";
+
+// metrics.csv columns (validation columns are empty between validations).
+const std::vector<std::string> kMetricColumns = {"step", "loss", "recon", "commit", "vel", "perplexity", "lr",
+                                                 "windows_per_s", "val_recon", "val_mpjpe_m", "val_usage",
+                                                 "val_perplexity"};
+
+// The settings that decide the weights: the stage's text plus the data actually read.
+std::string run_fingerprint(const VqvaeTrainJob& job, const TrainData& d) {
+  return job.fingerprint + "feature_dim: " + std::to_string(d.m.feature_dim) + "\nmotions_sha256: " + d.sha256 + "\n";
+}
+
+LrSchedule schedule_of(const VqvaeTrainOptions& t) {
+  LrSchedule s;
+  s.lr = t.lr;
+  s.warmup_steps = t.warmup_steps;
+  s.decay = LrSchedule::Decay::MultiStep;
+  s.milestones.assign(t.milestones.begin(), t.milestones.end());
+  s.gamma = t.gamma;
+  return s;
 }
 
 torch::Tensor make_batch(const TrainData& d, const std::vector<WindowRef>& refs, int window,
@@ -150,44 +163,36 @@ VqvaeValMetrics validate(Vqvae& model, const TrainData& d, const torch::Device& 
   return v;
 }
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.7g", v);
-  return buf;
-}
-
-// Restores the checkpoint `resume` asks for; returns its step (0 = fresh start).
-int64_t restore(const VqvaeTrainJob& job, CheckpointStore& store, const std::string& fp,
-                Vqvae& model, AdamW& opt) {
-  std::optional<std::string> dir;
-  if (job.resume == "auto") {
-    dir = store.latest_valid();
-  } else if (job.resume == "none") {
-    std::error_code ec;
-    if (!store.list().empty()) spdlog::warn("vqvae-train: --resume none: removing {}", store.root());
-    fs::remove_all(store.root(), ec);
-  } else {
-    const std::string why = CheckpointStore::verify(job.resume);
-    if (!why.empty()) throw bad_input("not a valid checkpoint: " + why).file(job.resume);
-    dir = job.resume;
-  }
-  if (!dir) return 0;
-  TrainerState st = read_trainer_state(*dir);
-  if (st.fingerprint != fp)
-    throw bad_input("checkpoint was made with a different model, data, seed or optimizer config")
-        .file(*dir).hint("use --resume none to start over, or restore the config it was made with");
-  read_checkpoint(*dir, model, opt);
+// The checkpoint `resume` asks for, restored into model + optimizer; its state, or a
+// fresh state (step 0).
+TrainerState restore(const VqvaeTrainJob& job, const CheckpointStore& store, const std::string& fingerprint,
+                     Vqvae& model, AdamW& opt) {
+  TrainerState fresh;
+  fresh.recipe = kRecipe;
+  fresh.fingerprint = fingerprint;
+  const std::optional<std::string> dir =
+      choose_checkpoint(parse_resume_policy(job.opts.train.resume, "vqvae.train.resume"), store, "vqvae.train.resume");
+  if (!dir) return fresh;
+  const std::string state_path = *dir + "/trainer_state.json";
+  TrainerState st = TrainerState::from_json(read_file(state_path), state_path);
+  check_resumable(st, kRecipe, fingerprint, job.opts.train.allow_resume_mismatch, *dir, "vqvae.train.resume");
+  load_model_state(model, *dir + "/model.safetensors");
+  opt.load(*dir + "/optimizer.safetensors");
+  if (opt.steps_taken() != st.step)
+    throw bad_input("optimizer steps differ from trainer_state.json").file(*dir + "/optimizer.safetensors");
   spdlog::info("vqvae-train: resumed from {} (step {})", *dir, st.step);
-  return st.step;
+  st.fingerprint = fingerprint;
+  return st;
 }
 
-torch::Device pick_device(const std::string& name) {
-  if (name == "cuda") {
-    if (!torch::cuda::is_available())
-      throw bad_input("CUDA is not available in this build or machine").field("run.device");
-    return torch::Device(torch::kCUDA);
-  }
-  return torch::Device(torch::kCPU);
+VqvaeValMetrics val_from(const std::map<std::string, double>& last) {
+  VqvaeValMetrics v;
+  auto get = [&](const char* k) { auto it = last.find(k); return it == last.end() ? 0.0 : it->second; };
+  v.recon = get("val_recon");
+  v.mpjpe_m = get("val_mpjpe_m");
+  v.usage = get("val_usage");
+  v.perplexity = get("val_perplexity");
+  return v;
 }
 
 std::map<std::string, std::string> export_metadata(const VqvaeTrainJob& job, const TrainData& d,
@@ -206,10 +211,11 @@ std::map<std::string, std::string> export_metadata(const VqvaeTrainJob& job, con
 
 VqvaeTrainResult train_vqvae(const VqvaeTrainJob& job) {
   const auto& t = job.opts.train;
+  install_stop_handlers();
   if (job.threads > 0) torch::set_num_threads(job.threads);
-  const torch::Device dev = pick_device(job.device);
+  const torch::Device dev = resolve_device(job.device);
   TrainData d = load_data(job);
-  const std::string fp = fingerprint(job, d);
+  const std::string fp = run_fingerprint(job, d);
 
   torch::manual_seed(job.seed);  // initial weights; nothing else draws from this stream
   Vqvae model(d.m.feature_dim, job.opts.model);
@@ -218,50 +224,73 @@ VqvaeTrainResult train_vqvae(const VqvaeTrainJob& job) {
   set_winograd(model, t.conv_algorithm == "winograd");
   std::vector<std::pair<std::string, torch::Tensor>> params;
   for (const auto& p : model->named_parameters()) params.emplace_back("vqvae." + p.key(), p.value());
-  AdamW opt(params, t.beta1, t.beta2, t.eps, t.weight_decay);
+  AdamW opt(params, {t.beta1, t.beta2, t.eps, t.weight_decay});
+  const LrSchedule schedule = schedule_of(t);
 
   make_dirs(job.dir);
   CheckpointStore store(job.dir + "/checkpoints", t.keep_checkpoints);
   VqvaeTrainResult res;
-  const int64_t start = restore(job, store, fp, model, opt);
+  TrainerState state = restore(job, store, fp, model, opt);
+  const int64_t start = state.step;
   res.first_step = start + 1;
-  MetricsCsv metrics(job.dir + "/metrics.csv", start);
+  res.last_step = start;
+  res.last_loss = state.last.count("loss") ? state.last.at("loss") : 0.0;
+  res.val = val_from(state.last);
+  MetricsCsv metrics(job.dir + "/metrics.csv", kMetricColumns, start);
   WindowSampler sampler(d.train_clips, d.train_rows, t.window, t.batch, job.seed);
-  const uint64_t noise_seed = mix_seed(job.seed, 3);
+  const uint64_t noise_seed = seed_for(job.seed, {3});
   const int64_t last = job.stop_after > 0 ? std::min<int64_t>(job.stop_after, t.steps) : t.steps;
+  auto save = [&](int64_t step) {
+    store.save(step, [&](const std::string& dir) {
+      save_model_state(model, dir + "/model.safetensors");
+      opt.save(dir + "/optimizer.safetensors");
+      write_file_atomically(dir + "/trainer_state.json", state.to_json());
+    });
+  };
 
   Progress progress("vqvae-train", std::max<int64_t>(0, last - start) * t.batch, "windows");
-  auto window_t0 = std::chrono::steady_clock::now();
+  const auto session_t0 = std::chrono::steady_clock::now();
+  const double elapsed_before = state.elapsed_s;
+  auto window_t0 = session_t0;
   int64_t window_steps = 0;
   for (int64_t step = start + 1; step <= last; ++step) {
     auto x = make_batch(d, sampler.batch_at(step), t.window, dev);
-    const double lr = vqvae_lr_at(step, t.lr, t.warmup_steps, t.milestones, t.gamma);
+    const double lr = schedule.at(step - 1);
     opt.zero_grad();
-    VqForward out = model->forward(x, mix_seed(noise_seed, uint64_t(step)));
+    VqForward out = model->forward(x, seed_for(noise_seed, {uint64_t(step)}));
     Losses l = losses(out, x, t, d.m.feature_dim);
     l.total.backward();
-    opt.step(step, lr);
+    opt.step(lr);
     progress.advance(t.batch);
     ++window_steps;
+    state.step = step;
+    state.items_seen += t.batch;
+    state.epoch = (step * t.batch) / sampler.eligible();
+    state.elapsed_s = elapsed_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_t0).count();
 
     const bool log = step % t.log_every == 0 || step == t.steps;
     const bool val = !d.val_clips.empty() && ((t.val_every > 0 && step % t.val_every == 0) || step == t.steps);
     if (log || val) {
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - window_t0).count();
       res.last_loss = l.total.item<double>();
-      std::vector<std::string> row = {std::to_string(step), num(res.last_loss), num(l.recon.item<double>()),
-                                      num(out.commit.item<double>()), num(l.vel.item<double>()),
-                                      num(out.perplexity), num(lr), num(double(window_steps * t.batch) / secs)};
-      progress.set_status("loss " + num(res.last_loss) + " ppl " + num(out.perplexity));
+      state.last["loss"] = res.last_loss;
+      std::vector<std::optional<double>> row = {double(step), res.last_loss, l.recon.item<double>(),
+                                                out.commit.item<double>(), l.vel.item<double>(), out.perplexity, lr,
+                                                double(window_steps * t.batch) / secs};
+      progress.set_status(fmt::format("loss {:.5g} ppl {:.4g}", res.last_loss, out.perplexity));
       if (val) {
         res.val = validate(model, d, dev);
-        row.insert(row.end(), {num(res.val.recon), num(res.val.mpjpe_m), num(res.val.usage), num(res.val.perplexity)});
+        state.last["val_recon"] = res.val.recon;
+        state.last["val_mpjpe_m"] = res.val.mpjpe_m;
+        state.last["val_usage"] = res.val.usage;
+        state.last["val_perplexity"] = res.val.perplexity;
+        row.insert(row.end(), {res.val.recon, res.val.mpjpe_m, res.val.usage, res.val.perplexity});
         spdlog::info("vqvae-train step {}: val recon {:.4f}, MPJPE {:.4f} m, codebook usage {:.1f}%, perplexity {:.1f}",
                      step, res.val.recon, res.val.mpjpe_m, 100 * res.val.usage, res.val.perplexity);
       } else {
-        row.insert(row.end(), 4, "");
+        row.insert(row.end(), 4, std::nullopt);
       }
-      metrics.row(row);
+      metrics.append(row);
       window_t0 = std::chrono::steady_clock::now();
       window_steps = 0;
     }
@@ -270,13 +299,15 @@ VqvaeTrainResult train_vqvae(const VqvaeTrainJob& job) {
       spdlog::info("vqvae-train: stopping after step {} (--stop-after), no export", step);
       return res;
     }
-    if (step % t.checkpoint_every == 0 || step == t.steps)
-      store.save(step, [&](const std::string& dir) {
-        write_checkpoint_files(dir, model, opt, {step, fp, d.m.feature_dim});
-      });
+    if (stop_requested() && step < t.steps) {
+      save(step);
+      spdlog::warn("vqvae-train: stopped by a signal after step {}, checkpoint saved", step);
+      res.stopped_by_signal = true;
+      return res;
+    }
+    if (step % t.checkpoint_every == 0 || step == t.steps) save(step);
   }
   progress.finish();
-  res.last_step = std::max<int64_t>(res.last_step, start);
   make_dirs(fs::path(job.weights_path).parent_path().string());
   save_reference_weights(model, job.weights_path, export_metadata(job, d, res.last_step));
   res.exported = true;

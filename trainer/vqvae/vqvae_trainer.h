@@ -1,12 +1,14 @@
 #pragma once
-// The `vqvae-train` recipe (spec 2.3): setup (motions.h5, model, optimizer, resume) ->
-// loop {batch, forward, loss, backward, AdamW, log, validate, checkpoint} -> export.
+// The `vqvae-train` recipe (docs/method.md#vq-vae-training): setup (motions.h5, model,
+// optimizer, resume) -> loop {batch, forward, loss, backward, AdamW, log, validate,
+// checkpoint} -> export. Its building blocks are trainer/training's.
 //
 // Run folder <dir> (= run.work_dir/vqvae by default):
 //   <dir>/metrics.csv                 step, losses, lr, windows/s, validation columns
 //   <dir>/checkpoints/step-000100/{model.safetensors, optimizer.safetensors,
 //                                  trainer_state.json, MANIFEST.json}, LATEST
-// and the final weights (reference names) at `weights_path`.
+// and the final weights (reference names) at `weights_path`. SIGTERM/SIGINT end the
+// run after the current step with a checkpoint (stopped_by_signal).
 //
 // Exact resume: the data position is a pure function of (seed, step) (window_sampler.h),
 // quantizer noise is drawn from generators seeded by (seed, step), and no other random
@@ -28,7 +30,9 @@ struct VqvaeTrainJob {
   uint64_t seed = 1234;
   std::string device = "cpu";   // cpu | cuda
   int threads = 0;              // 0 = libtorch default
-  std::string resume = "auto";  // auto | none | <checkpoint dir>
+  // The settings that decide the weights, one "key: value" line each (the stage's
+  // result config): a resume refuses a checkpoint whose fingerprint differs.
+  std::string fingerprint;
   // Stop after this step without the final export, as if the process were killed right
   // after it (0 = run to opts.train.steps). For time-boxed jobs and resume tests.
   int64_t stop_after = 0;
@@ -47,8 +51,9 @@ struct VqvaeTrainResult {
   int64_t first_step = 1;  // 1, or the resumed checkpoint's step + 1
   int64_t last_step = 0;
   double last_loss = 0;
-  VqvaeValMetrics val;     // the last validation
+  VqvaeValMetrics val;     // the last validation (also after a resume at the end)
   bool exported = false;
+  bool stopped_by_signal = false;  // ended early after SIGTERM/SIGINT, checkpoint saved
 };
 
 // Throws mg::Error (BadInput) for a bad motions file, config or checkpoint.

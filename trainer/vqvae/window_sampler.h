@@ -4,9 +4,9 @@
 // uninterrupted one would.
 //
 // Sample g = (step-1)*batch + i of the run takes clip perm_e[g mod n] with
-// e = g div n and perm_e a permutation of the n eligible clips seeded by (seed, e)
-// ("uniform over motions, shuffled per epoch", spec 2.3); its window offset is uniform in
-// [0, rows - window] from a generator seeded by (seed, step). Unlike the reference's
+// e = g div n and perm_e = epoch_permutation(n, seed, e) of the n eligible clips
+// (uniform over motions, shuffled per epoch: docs/method.md#vq-vae-training); its window
+// offset is uniform in [0, rows - window] from a stream keyed by (seed, step). Unlike the reference's
 // drop_last, an epoch's remainder continues into the next epoch, so a step always has a
 // full batch even when there are fewer clips than the batch size (tiny datasets).
 #include <cstdint>
@@ -32,15 +32,9 @@ class WindowSampler {
   const std::vector<int64_t>& permutation(int64_t epoch);
   std::vector<int64_t> clips_, rows_;
   int window_, batch_;
-  uint64_t seed_;
+  uint64_t order_seed_, offset_seed_;  // streams of the epoch orders and of the offsets
   int64_t cached_epoch_ = -1;
   std::vector<int64_t> perm_;  // (n) positions into clips_ for cached_epoch_
 };
-
-// Learning rate of optimizer step `step` (1-based), spec 2.3: linear warm-up
-// lr*(s+1)/(warmup+1) for s < warmup, then the last warm-up value (lr*warmup/(warmup+1),
-// or lr without warm-up) times gamma for every milestone <= step (MultiStepLR).
-double vqvae_lr_at(int64_t step, double lr, int warmup, const std::vector<int>& milestones,
-                   double gamma);
 
 }  // namespace mg

@@ -1,20 +1,18 @@
-#include "trainer/vqvae/vqvae_codec.h"
+#include "trainer/vqvae/tokenize.h"
 
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
 
 #include <algorithm>
 #include <chrono>
-#include <map>
-#include <random>
 
-#include "checkpoints/safetensors/safetensors.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/random.h"
 #include "core/sha256.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
-#include "dataprep/motion/recovery.h"
+#include "trainer/runtime/device.h"
 #include "trainer/vqvae/motion_norm.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/vqvae/vqvae_weights.h"
@@ -28,12 +26,6 @@ struct Window {
   int crop = -1;  // -1 = the whole (floored) clip, k = augmentation crop k
 };
 
-torch::Device device_of(const std::string& name) {
-  if (name == "cuda" && !torch::cuda::is_available())
-    throw bad_input("CUDA is not available in this build or machine").field("run.device");
-  return name == "cuda" ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
-}
-
 std::vector<Window> plan_windows(const MotionsFile& m, const TokenizeJob& job, int ds,
                                  int64_t* skipped) {
   std::vector<Window> w;
@@ -44,11 +36,11 @@ std::vector<Window> plan_windows(const MotionsFile& m, const TokenizeJob& job, i
     w.push_back({c, 0, full, -1});
     if (job.opts.augment_crops == 0 || full < min_len) continue;
     // Crops of clip c depend only on (seed, c): adding clips does not change them.
-    std::mt19937_64 rng(mix_seed(mix_seed(job.seed, 4), uint64_t(c)));
+    SplitMix64 rng(job.seed, {4, uint64_t(c)});
     for (int k = 0; k < job.opts.augment_crops; ++k) {
       const int64_t choices = (full - min_len) / ds + 1;
-      const int64_t len = min_len + int64_t(rng() % uint64_t(choices)) * ds;
-      const int64_t start = int64_t(rng() % uint64_t(rows - len + 1));
+      const int64_t len = min_len + int64_t(rng.below(uint64_t(choices))) * ds;
+      const int64_t start = int64_t(rng.below(uint64_t(rows - len + 1)));
       w.push_back({c, start, len, k});
     }
   }
@@ -125,7 +117,7 @@ void check_dims(const Vqvae& model, const MotionsFile& m, const std::string& mot
 
 TokenizeReport run_tokenize(const TokenizeJob& job) {
   if (job.threads > 0) torch::set_num_threads(job.threads);
-  const torch::Device dev = device_of(job.device);
+  const torch::Device dev = resolve_device(job.device);
   MotionsFile m = read_motions(job.motions_path);
   check_stats(m.mean, m.std, m.feature_dim, job.motions_path);
   Vqvae model = load_vqvae(job.weights_path, job.model, dev);
@@ -150,44 +142,6 @@ TokenizeReport run_tokenize(const TokenizeJob& job) {
   write_codes(job.output_path, out);
   r.sequences = out.sequences();
   r.codes = int64_t(out.codes.size());
-  return r;
-}
-
-DecodedMotion decode_motion(const std::string& weights_path, const VqvaeModelOptions& opts,
-                            const std::vector<int64_t>& codes, const std::vector<float>& mean,
-                            const std::vector<float>& std, const std::string& device) {
-  if (codes.empty()) throw bad_input("no codes to decode").field("--codes");
-  for (size_t i = 0; i < codes.size(); ++i)
-    if (codes[i] < 0 || codes[i] >= opts.nb_code)
-      throw bad_input("code " + std::to_string(codes[i]) + " outside [0, " + std::to_string(opts.nb_code) + ")")
-          .field("--codes").row(int64_t(i));
-  const torch::Device dev = device_of(device);
-  Vqvae model = load_vqvae(weights_path, opts, dev);
-  check_stats(mean, std, model->feature_dim, "Mean/Std");
-  auto c = torch::from_blob(const_cast<int64_t*>(codes.data()), {1, int64_t(codes.size())}, torch::kInt64);
-  auto feats = model->decode(c.to(dev)).to(torch::kCPU).contiguous();  // (1, T, F)
-  DecodedMotion d;
-  d.frames = feats.size(1);
-  d.feature_dim = model->feature_dim;
-  d.joints = (d.feature_dim + 1) / 12;
-  d.features.assign(feats.data_ptr<float>(), feats.data_ptr<float>() + feats.numel());
-  denormalize_rows(d.features.data(), d.frames, d.feature_dim, mean, std);
-  d.positions = recover_from_ric(d.features.data(), d.frames, d.feature_dim);
-  return d;
-}
-
-ImportReport import_vqvae(const std::string& source, const std::string& dest,
-                          const VqvaeModelOptions& opts) {
-  Vqvae model = load_vqvae(source, opts, torch::Device(torch::kCPU));  // strict check
-  ImportReport r;
-  r.feature_dim = model->feature_dim;
-  r.sha256 = sha256_file(source);
-  for (const auto& p : model->parameters()) r.parameters += p.numel();
-  r.tensors = int64_t(vqvae_named_tensors(model).size());
-  save_reference_weights(model, dest, {{"feature_dim", std::to_string(r.feature_dim)},
-                                       {"nb_code", std::to_string(opts.nb_code)},
-                                       {"imported_from", source},
-                                       {"source_sha256", r.sha256}});
   return r;
 }
 

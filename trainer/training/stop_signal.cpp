@@ -1,4 +1,4 @@
-#include "trainer/finetune/stop_signal.h"
+#include "trainer/training/stop_signal.h"
 
 #include <csignal>
 

@@ -1,8 +1,9 @@
 #pragma once
 // Graceful stop on SIGTERM / SIGINT (how Slurm preempts a job): the handler only sets a
-// flag; the training loop finishes the current step, all ranks agree through the step's
-// gradient allreduce, rank 0 writes a checkpoint and the job exits 0. A second signal of
-// the same kind falls back to the default action (the user insists: stop now).
+// flag; a training loop finishes the current step, all ranks agree on the stop (in the
+// step's allreduce), rank 0 writes a checkpoint and the process exits kExitStopped
+// (core/error.h): "stopped, checkpoint saved, run the same command again to resume". A
+// second signal of the same kind falls back to the default action (stop now).
 namespace mg {
 
 // Installs the handlers (idempotent).

@@ -1,0 +1,14 @@
+#pragma once
+// The device of run.device, checked once for every stage: "cpu", "cuda" (the GPU of
+// this rank: its node-local rank, or GPU 0 outside MPI) or "cuda:N".
+#include <torch/torch.h>
+
+#include <string>
+
+namespace mg {
+
+// mg::Error (BadInput, field run.device) for an unknown name, or a CUDA device this
+// build or machine does not have.
+torch::Device resolve_device(const std::string& name, int local_rank = 0);
+
+}  // namespace mg

@@ -1,0 +1,65 @@
+#include "trainer/vqvae/decode.h"
+
+#include <torch/torch.h>
+
+#include "core/error.h"
+#include "dataprep/motion/recovery.h"
+#include "trainer/runtime/device.h"
+#include "trainer/vqvae/motion_norm.h"
+#include "trainer/vqvae/vqvae_model.h"
+#include "trainer/vqvae/vqvae_weights.h"
+
+namespace mg {
+
+struct MotionDecoder::Impl {
+  torch::Device device{torch::kCPU};
+  Vqvae model{nullptr};
+  VqvaeModelOptions opts;
+  std::vector<float> mean, std;
+};
+
+MotionDecoder::MotionDecoder(const std::string& weights_path, const VqvaeModelOptions& model,
+                             std::vector<float> mean, std::vector<float> std, const std::string& device)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->device = resolve_device(device);
+  impl_->model = load_vqvae(weights_path, model, impl_->device);
+  impl_->model->eval();
+  impl_->opts = model;
+  check_stats(mean, std, impl_->model->feature_dim, "Mean/Std");
+  impl_->mean = std::move(mean);
+  impl_->std = std::move(std);
+}
+
+MotionDecoder::~MotionDecoder() = default;
+MotionDecoder::MotionDecoder(MotionDecoder&&) noexcept = default;
+MotionDecoder& MotionDecoder::operator=(MotionDecoder&&) noexcept = default;
+
+int MotionDecoder::feature_dim() const { return impl_->model->feature_dim; }
+int MotionDecoder::nb_code() const { return impl_->opts.nb_code; }
+
+DecodedMotion MotionDecoder::decode(const std::vector<int64_t>& codes, const std::string& field) const {
+  if (codes.empty()) throw bad_input("no codes to decode").field(field);
+  for (size_t i = 0; i < codes.size(); ++i)
+    if (codes[i] < 0 || codes[i] >= impl_->opts.nb_code)
+      throw bad_input("code " + std::to_string(codes[i]) + " outside [0, " + std::to_string(impl_->opts.nb_code) + ")")
+          .field(field).row(int64_t(i));
+  torch::NoGradGuard no_grad;
+  auto c = torch::from_blob(const_cast<int64_t*>(codes.data()), {1, int64_t(codes.size())}, torch::kInt64);
+  auto feats = impl_->model->decode(c.to(impl_->device)).to(torch::kCPU).contiguous();  // (1, T, F)
+  DecodedMotion d;
+  d.frames = feats.size(1);
+  d.feature_dim = impl_->model->feature_dim;
+  d.joints = (d.feature_dim + 1) / 12;
+  d.features.assign(feats.data_ptr<float>(), feats.data_ptr<float>() + feats.numel());
+  denormalize_rows(d.features.data(), d.frames, d.feature_dim, impl_->mean, impl_->std);
+  d.positions = recover_from_ric(d.features.data(), d.frames, d.feature_dim);
+  return d;
+}
+
+DecodedMotion decode_motion(const std::string& weights_path, const VqvaeModelOptions& model,
+                            const std::vector<int64_t>& codes, const std::vector<float>& mean,
+                            const std::vector<float>& std, const std::string& device) {
+  return MotionDecoder(weights_path, model, mean, std, device).decode(codes, "--codes");
+}
+
+}  // namespace mg
