@@ -18,9 +18,11 @@
 namespace mg {
 namespace {
 
-TokenizerTrainOptions demo_tokenizer_options(const InstructOptions& o) {
+TokenizerTrainOptions demo_tokenizer_options(const InstructOptions& o, int64_t codebook_size) {
   TokenizerTrainOptions t;
   t.vocab_size = o.tokenizer_vocab_size;
+  if (o.tokenizer_code_pieces)
+    for (int64_t c = 0; c < codebook_size; ++c) t.whole_pieces.push_back(std::to_string(c));
   return t;
 }
 
@@ -35,7 +37,7 @@ Tokenizer open_tokenizer(const InstructInputs& in, const InstructOptions& o,
     else
       throw bad_input("a trained tokenizer's path must end in .model").field("instruct.tokenizer");
     spdlog::info("instruct: training a {}-piece BPE tokenizer -> {}", o.tokenizer_vocab_size, model_path);
-    train_tokenizer(tokenizer_corpus(in, o), prefix, demo_tokenizer_options(o));
+    train_tokenizer(tokenizer_corpus(in, o), prefix, demo_tokenizer_options(o, in.codes.codebook_size));
   }
   return Tokenizer(model_path);
 }

@@ -19,6 +19,10 @@ struct InstructOptions {
   // the train captions and code strings and written to `tokenizer` before building.
   bool train_tokenizer = false;
   int tokenizer_vocab_size = 512;
+  // The trained tokenizer spells every code as one piece ("17", "230") instead of one
+  // digit each (LLaMA's way, the default): shorter answers, and copying a condition is
+  // copying a token. The code grammar handles both.
+  bool tokenizer_code_pieces = false;
 
   // Tasks in the file: t2m, init, last, key (the paper's four) and inbetween (ours,
   // initial + last codes, off unless listed).

@@ -8,6 +8,10 @@ struct SyntheticOptions {
   int clips_per_family = 24;   // clips for each action family (walk, run, jump, ...)
   int seed = 7;                // the generator's own seed (the dataset is deterministic)
   double val_fraction = 0.1;   // share of clips in val, and in test
+  // Share of clips that start in a random uncaptioned idle pose blending into the action,
+  // and (drawn apart) that end blending into one: the text then does not tell the first
+  // and last poses, so pose conditions carry information (0 = actions only).
+  double framing = 0.75;
 };
 
 struct BvhOptions {

@@ -13,7 +13,7 @@ namespace {
 
 struct Family {
   const char* name;
-  void (*build)(synth::Rng&, RawClip*);
+  void (*build)(synth::Rng&, synth::SynthClip*);
 };
 
 const std::vector<Family>& families() {
@@ -33,6 +33,8 @@ void validate(const SyntheticOptions& o) {
   if (!(o.val_fraction >= 0 && o.val_fraction < 0.5))
     throw bad_input("must be in [0, 0.5) (the same share goes to test)")
         .field("data.synthetic.val_fraction");
+  if (!(o.framing >= 0 && o.framing <= 1))
+    throw bad_input("must be in [0, 1]").field("data.synthetic.framing");
 }
 
 std::string clip_id(int family, int index) {
@@ -41,8 +43,10 @@ std::string clip_id(int family, int index) {
   return buf;
 }
 
-// A stream for split shuffles that no clip stream shares (family ids offset by 1000).
-constexpr uint64_t kSplitStream = 1000;
+// Streams that no clip's action stream shares (family ids offset): the split shuffles
+// and the framing, which is drawn apart from the action so that turning it off leaves
+// every action (and caption) as it was.
+constexpr uint64_t kSplitStream = 1000, kFramingStream = 2000;
 
 }  // namespace
 
@@ -66,10 +70,14 @@ RawClip synthetic_clip(const SyntheticOptions& opts, int64_t k) {
   const int family = static_cast<int>(k / opts.clips_per_family);
   const int index = static_cast<int>(k % opts.clips_per_family);
   synth::Rng rng(static_cast<uint64_t>(opts.seed), family, index);
+  synth::SynthClip made;
+  families()[family].build(rng, &made);
+  synth::Rng framing(static_cast<uint64_t>(opts.seed), kFramingStream + family, index);
   RawClip clip;
   clip.id = clip_id(family, index);
   clip.source_file = "synthetic(seed=" + std::to_string(opts.seed) + ")/" + clip.id;
-  families()[family].build(rng, &clip);
+  synth::write_positions(synth::frame(framing, made.action, opts.framing), &clip);
+  clip.captions = std::move(made.captions);
   return clip;
 }
 

@@ -23,7 +23,7 @@ void rep_at(double t, double pad, double span, int n, int* k, double* u) {
 
 }  // namespace
 
-void build_wave(Rng& rng, RawClip* clip) {
+void build_wave(Rng& rng, SynthClip* clip) {
   const int side = rng.pick(2) == 0 ? 1 : -1;  // +1 left hand
   const int n = 2 + rng.pick(3);
   const double freq = rng.uniform(1.5, 2.2), pad = rng.uniform(0.4, 0.8);
@@ -48,7 +48,7 @@ void build_wave(Rng& rng, RawClip* clip) {
                                      "the person lifts their " + s + " arm and waves it " + times + "."});
 }
 
-void build_squat(Rng& rng, RawClip* clip) {
+void build_squat(Rng& rng, SynthClip* clip) {
   const int n = 1 + rng.pick(3);
   const bool deep = rng.pick(2) == 1;
   const double depth = deep ? rng.uniform(0.85, 1.0) : rng.uniform(0.4, 0.5);
@@ -74,7 +74,7 @@ void build_squat(Rng& rng, RawClip* clip) {
                                      "the person crouches " + std::string(deep ? "all the way down" : "down a bit") + " and stands up " + times + "."});
 }
 
-void build_kick(Rng& rng, RawClip* clip) {
+void build_kick(Rng& rng, SynthClip* clip) {
   const int side = rng.pick(2) == 0 ? 1 : -1;  // +1 left leg
   const int n = 1 + rng.pick(2);
   const double span = rng.uniform(1.2, 1.4), pad = rng.uniform(0.6, 1.0);
@@ -105,7 +105,7 @@ void build_kick(Rng& rng, RawClip* clip) {
                                      "the person lifts the " + s + " knee and kicks " + times + "."});
 }
 
-void build_punch(Rng& rng, RawClip* clip) {
+void build_punch(Rng& rng, SynthClip* clip) {
   const int mode = rng.pick(3);  // 0 left, 1 right, 2 alternating
   const int n = mode == 2 ? 2 * (1 + rng.pick(2)) : 1 + rng.pick(4);
   const double span = rng.uniform(0.55, 0.7), pad = rng.uniform(0.6, 0.9);
@@ -140,7 +140,7 @@ void build_punch(Rng& rng, RawClip* clip) {
   }
 }
 
-void build_raise_arms(Rng& rng, RawClip* clip) {
+void build_raise_arms(Rng& rng, SynthClip* clip) {
   const bool overhead = rng.pick(2) == 1;  // overhead / out to the sides
   const int n = 1 + rng.pick(3);
   const double span = rng.uniform(1.6, 2.0), pad = rng.uniform(0.5, 0.9);

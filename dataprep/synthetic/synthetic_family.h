@@ -1,5 +1,5 @@
 #pragma once
-// Shared pieces of the action-family builders: rendering a pose function to a RawClip,
+// Shared pieces of the action-family builders: rendering a pose function to poses,
 // gait and squat leg poses, and caption paraphrases. Internal to dataprep/synthetic.
 #include <algorithm>
 #include <cmath>
@@ -15,20 +15,35 @@ namespace mg::synth {
 // filter with room to crop, at most the HumanML3D maximum.
 constexpr int64_t kMinFrames = 60, kMaxFrames = 196;
 
-// Renders `duration` seconds (clamped to the frame range) by calling pose_at(t, &pose)
-// for t = 0, 1/20, ... in order (builders may keep state between calls).
+// Frames the action takes: `duration` seconds, leaving room for the longest framing.
+int64_t action_frames(double duration);
+
+// What a family builder produces: the captioned action, one pose per frame at 20 fps.
+struct SynthClip {
+  std::vector<Pose> action;
+  std::vector<Caption> captions;
+};
+
+// Renders `duration` seconds by calling pose_at(t, &pose) for t = 0, 1/20, ... in order
+// (builders may keep state between calls).
 template <typename PoseAt>
-void render(double duration, RawClip* clip, PoseAt&& pose_at) {
-  const int64_t T = std::clamp<int64_t>(std::lround(duration * kFps), kMinFrames, kMaxFrames);
-  clip->frames = T;
-  clip->joints = kJ;
-  clip->positions.assign(static_cast<size_t>(T) * kJ * 3, 0.0);
-  for (int64_t k = 0; k < T; ++k) {
-    Pose p;
-    pose_at(static_cast<double>(k) / kFps, &p);
-    pose_to_positions(p, clip->positions.data() + k * kJ * 3);
-  }
+void render(double duration, SynthClip* clip, PoseAt&& pose_at) {
+  const int64_t T = action_frames(duration);
+  clip->action.assign(static_cast<size_t>(T), Pose());
+  for (int64_t k = 0; k < T; ++k) pose_at(static_cast<double>(k) / kFps, &clip->action[static_cast<size_t>(k)]);
 }
+
+// The poses of a clip: `action` framed by an uncaptioned lead-in and tail drawn from
+// `rng`. With probability `share` each, the clip starts in a random idle pose (hands on
+// hips, arms crossed, a slight crouch, ...) that blends into the action, and ends by
+// blending into another. Captions never mention them, so the text says nothing about the
+// first and last poses and a pose condition adds measurable information
+// (docs/method.md#the-demo-dataset). Returns `action` itself when share is 0.
+std::vector<Pose> frame(Rng& rng, const std::vector<Pose>& action, double share);
+
+// Forward kinematics of every pose into the clip (at least kMinFrames frames: the last
+// pose is held when fewer).
+void write_positions(const std::vector<Pose>& poses, RawClip* clip);
 
 // 2 or 3 distinct sentences of `options` (which has at least 3) as whole-clip captions.
 std::vector<Caption> paraphrases(Rng& rng, const std::vector<std::string>& options);
@@ -49,6 +64,9 @@ void apply_gait(Pose* p, double phi, const Gait& g);
 // ankles staying under the hips) with the torso leaning forward to balance.
 void apply_squat(Pose* p, double c);
 
+// A random idle pose (uncaptioned): one of several stances with small jitter.
+Pose idle_pose(Rng& rng);
+
 // Root ground position after moving `distance` metres along heading psi from (x0, z0).
 inline void advance(Pose* p, double psi, double distance) {
   p->x += distance * std::sin(psi);
@@ -56,15 +74,15 @@ inline void advance(Pose* p, double psi, double distance) {
 }
 
 // The family builders: one clip with its captions; ids and source_file are set by the caller.
-void build_walk(Rng& rng, RawClip* clip);
-void build_run(Rng& rng, RawClip* clip);
-void build_jump(Rng& rng, RawClip* clip);
-void build_turn(Rng& rng, RawClip* clip);
-void build_sidestep(Rng& rng, RawClip* clip);
-void build_wave(Rng& rng, RawClip* clip);
-void build_squat(Rng& rng, RawClip* clip);
-void build_kick(Rng& rng, RawClip* clip);
-void build_punch(Rng& rng, RawClip* clip);
-void build_raise_arms(Rng& rng, RawClip* clip);
+void build_walk(Rng& rng, SynthClip* clip);
+void build_run(Rng& rng, SynthClip* clip);
+void build_jump(Rng& rng, SynthClip* clip);
+void build_turn(Rng& rng, SynthClip* clip);
+void build_sidestep(Rng& rng, SynthClip* clip);
+void build_wave(Rng& rng, SynthClip* clip);
+void build_squat(Rng& rng, SynthClip* clip);
+void build_kick(Rng& rng, SynthClip* clip);
+void build_punch(Rng& rng, SynthClip* clip);
+void build_raise_arms(Rng& rng, SynthClip* clip);
 
 }  // namespace mg::synth

@@ -23,7 +23,7 @@ const char* side_word(int side) { return side > 0 ? "left" : "right"; }
 
 }  // namespace
 
-void build_walk(Rng& rng, RawClip* clip) {
+void build_walk(Rng& rng, SynthClip* clip) {
   const int pace = rng.pick(3);  // slowly, (normal), quickly
   const bool backward = rng.pick(4) == 0;
   const double v = (pace == 0 ? 0.7 : pace == 1 ? 1.15 : 1.6) * rng.uniform(0.92, 1.08) *
@@ -59,7 +59,7 @@ void build_walk(Rng& rng, RawClip* clip) {
                                      "the person is walking " + dir + " " + adverb[pace] + "."});
 }
 
-void build_run(Rng& rng, RawClip* clip) {
+void build_run(Rng& rng, SynthClip* clip) {
   const bool fast = rng.pick(2) == 1;  // jogs / runs fast
   const int curve = rng.pick(3) - 1;   // -1 right, 0 straight, +1 left
   const double v = (fast ? 3.2 : 2.2) * rng.uniform(0.92, 1.08);
@@ -102,7 +102,7 @@ void build_run(Rng& rng, RawClip* clip) {
   }
 }
 
-void build_jump(Rng& rng, RawClip* clip) {
+void build_jump(Rng& rng, SynthClip* clip) {
   const int n = 1 + rng.pick(3);
   const bool forward = rng.pick(2) == 1;
   const double reach = forward ? rng.uniform(0.5, 0.9) : 0.0, height = rng.uniform(0.15, 0.3);
@@ -138,7 +138,7 @@ void build_jump(Rng& rng, RawClip* clip) {
                                        n == 1 ? "someone does a single jump in place." : "someone does " + number_word(n) + " jumps in place."});
 }
 
-void build_turn(Rng& rng, RawClip* clip) {
+void build_turn(Rng& rng, SynthClip* clip) {
   const int side = rng.pick(2) == 0 ? 1 : -1;  // +1 left (heading grows), -1 right
   const int kind = rng.pick(3);                // quarter, half, full turn
   const double angle = (kind == 0 ? 0.5 : kind == 1 ? 1.0 : 2.0) * M_PI;
@@ -175,7 +175,7 @@ void build_turn(Rng& rng, RawClip* clip) {
                                        "a person makes a full turn to the " + s + "."});
 }
 
-void build_sidestep(Rng& rng, RawClip* clip) {
+void build_sidestep(Rng& rng, SynthClip* clip) {
   const int side = rng.pick(2) == 0 ? 1 : -1;  // +1 left (+X of the body)
   const int n = 2 + rng.pick(3);
   const double step = rng.uniform(0.3, 0.45), span = rng.uniform(0.7, 0.9);

@@ -15,7 +15,9 @@ namespace {
 
 std::unordered_map<std::string, std::string> trainer_args(const TokenizerTrainOptions& o) {
   auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
-  return {
+  std::string symbols;
+  for (const auto& p : o.whole_pieces) symbols += (symbols.empty() ? "" : ",") + p;
+  std::unordered_map<std::string, std::string> args = {
       {"model_type", "bpe"},
       {"vocab_size", std::to_string(o.vocab_size)},
       // A small corpus may not support vocab_size merges; take what it supports.
@@ -33,6 +35,8 @@ std::unordered_map<std::string, std::string> trainer_args(const TokenizerTrainOp
       {"shuffle_input_sentence", "false"},
       {"minloglevel", "2"},
   };
+  if (!symbols.empty()) args["user_defined_symbols"] = symbols;
+  return args;
 }
 
 }  // namespace

@@ -12,6 +12,14 @@ void bind(Binder& b, BaseLmOptions& o) {
   b.field("kv_heads", o.kv_heads).min(int64_t(1));
   b.field("max_positions", o.max_positions).min(int64_t(16));
   b.field("seed", o.seed).min(int64_t(0));
+  b.field("pretrain_steps", o.pretrain_steps).min(int64_t(0));
+  b.field("pretrain_batch", o.pretrain_batch).min(1);
+  b.field("pretrain_micro_batch", o.pretrain_micro_batch).min(1);
+  b.field("pretrain_lr", o.pretrain_lr).greater_than(0.0);
+  b.field("pretrain_warmup", o.pretrain_warmup).min(int64_t(0));
+  b.field("pretrain_max_len", o.pretrain_max_len).min(8);
+  b.field("motions", o.motions);
+  b.field("codes", o.codes);
 }
 
 }  // namespace mg::config

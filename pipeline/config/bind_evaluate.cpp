@@ -9,10 +9,6 @@ void bind(Binder& b, EvaluateOptions& o) {
   b.field("tasks", o.tasks);
   b.field("repeats", o.repeats).min(int64_t(1)).max(int64_t(100));
   b.field("evaluator", o.evaluator);
-  b.field("evaluator_mean", o.evaluator_mean);
-  b.field("evaluator_std", o.evaluator_std);
-  b.field("glove_vectors", o.glove_vectors);
-  b.field("glove_words", o.glove_words);
   b.field("batch", o.batch).min(int64_t(2));
   b.field("diversity_pairs", o.diversity_pairs).min(int64_t(1));
   b.field("mm_texts", o.mm_texts).min(int64_t(0));

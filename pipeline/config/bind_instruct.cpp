@@ -10,6 +10,7 @@ void bind(Binder& b, InstructOptions& o) {
   b.field("output", o.output);
   b.field("train_tokenizer", o.train_tokenizer);
   b.field("tokenizer_vocab_size", o.tokenizer_vocab_size).min(260).max(1 << 20);
+  b.field("tokenizer_code_pieces", o.tokenizer_code_pieces);
   b.field("tasks", o.tasks);
   b.field("splits", o.splits);
   b.field("captions", o.captions).one_of({"one", "one_per_task", "all"});

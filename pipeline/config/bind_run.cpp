@@ -14,6 +14,7 @@ void bind(Binder& b, RunOptions& o) {
 void bind(Binder& b, Config& c) {
   b.section("run", [&](Binder& s) { bind(s, c.run); });
   b.section("data", [&](Binder& s) { bind(s, c.data); });
+  b.section("evaluator_train", [&](Binder& s) { bind(s, c.evaluator_train); });
   b.section("vqvae", [&](Binder& s) { bind(s, c.vqvae); });
   b.section("tokenize", [&](Binder& s) { bind(s, c.tokenize); });
   b.section("instruct", [&](Binder& s) { bind(s, c.instruct); });

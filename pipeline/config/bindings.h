@@ -16,6 +16,7 @@ void bind(Binder& b, LoraOptions& o);
 void bind(Binder& b, FinetuneOptions& o);
 void bind(Binder& b, GenerateOptions& o);
 void bind(Binder& b, EvaluateOptions& o);
+void bind(Binder& b, EvaluatorTrainOptions& o);
 
 // Binds every section of the root config.
 void bind(Binder& b, Config& c);

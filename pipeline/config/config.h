@@ -10,6 +10,7 @@
 #include "pipeline/config/run_options.h"
 #include "trainer/base_lm/base_lm_options.h"
 #include "trainer/evaluate/evaluate_options.h"
+#include "trainer/evaluator/evaluator_options.h"
 #include "trainer/finetune/finetune_options.h"
 #include "trainer/generate/generate_options.h"
 #include "trainer/llama/lora_options.h"
@@ -22,6 +23,7 @@ namespace mg {
 struct Config {
   RunOptions run;
   PrepareOptions data;
+  EvaluatorTrainOptions evaluator_train;
   VqvaeOptions vqvae;
   TokenizeOptions tokenize;
   InstructOptions instruct;

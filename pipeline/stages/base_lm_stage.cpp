@@ -6,20 +6,30 @@ namespace {
 std::string tokenizer_source(const Config& c) {
   return c.in_work_dir(c.base_lm.tokenizer.empty() ? c.instruct.tokenizer : c.base_lm.tokenizer);
 }
+BaseLmInputs inputs_of(const Config& c) {
+  return {tokenizer_source(c), c.in_work_dir(c.base_lm.motions.empty() ? c.data.output : c.base_lm.motions),
+          c.in_work_dir(c.base_lm.codes.empty() ? c.tokenize.output : c.base_lm.codes)};
+}
 }  // namespace
 
 Stage make_base_lm_stage() {
   Stage s;
   s.name = "base-lm";
-  s.summary = "demo only: a small random LLaMA (HF layout) around the trained tokenizer";
+  s.summary = "demo only: a small LLaMA (HF layout) around the trained tokenizer, random or pretrained";
   s.usage =
       "With base_lm.create: writes config.json, model.safetensors and tokenizer.model into\n"
-      "model.dir. No weights ship with the project and nothing is downloaded; with a real\n"
-      "LLaMA, leave base_lm.create off and point model.dir at it.";
+      "model.dir. With base_lm.pretrain_steps it first pretrains the small model as a plain\n"
+      "language model on the train split's captions and code lists (never a caption with\n"
+      "its codes, never the instruction template). No weights ship with the project and\n"
+      "nothing is downloaded; with a real LLaMA, leave base_lm.create off and point\n"
+      "model.dir at it.";
   s.in_pipeline = true;
   s.sections = {"base_lm", "model"};
   s.inputs = [](const Config& c) {
-    return c.base_lm.create ? std::vector<std::string>{tokenizer_source(c)} : std::vector<std::string>{};
+    if (!c.base_lm.create) return std::vector<std::string>{};
+    const BaseLmInputs in = inputs_of(c);
+    if (c.base_lm.pretrain_steps == 0) return std::vector<std::string>{in.tokenizer};
+    return std::vector<std::string>{in.tokenizer, in.motions, in.codes};
   };
   s.outputs = [](const Config& c) {
     return c.base_lm.create ? std::vector<std::string>{c.in_work_dir(c.model.dir) + "/model.safetensors"}
@@ -31,7 +41,7 @@ Stage make_base_lm_stage() {
       return 0;
     }
     const uint64_t seed = uint64_t(c.base_lm.seed > 0 ? c.base_lm.seed : c.run.seed);
-    BaseLmReport r = create_base_lm(c.in_work_dir(c.model.dir), tokenizer_source(c), c.base_lm, seed);
+    BaseLmReport r = create_base_lm(c.in_work_dir(c.model.dir), inputs_of(c), c.base_lm, seed);
     spdlog::info("base-lm: random LLaMA with {} parameters, vocab {} in {}", r.parameters, r.vocab_size,
                  c.in_work_dir(c.model.dir));
     return 0;

@@ -5,7 +5,7 @@
 #include "pipeline/stages/generate_setup.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/evaluate/evaluate.h"
-#include "trainer/evaluate/evaluator_import.h"
+#include "trainer/evaluate/report.h"
 
 namespace mg {
 
@@ -32,33 +32,11 @@ Stage make_evaluate_stage() {
     job.motions_path = c.in_work_dir(c.data.output);
     job.codes_path = c.in_work_dir(c.tokenize.output);
     job.opts = c.evaluate;
-    for (std::string* p : {&job.opts.evaluator, &job.opts.evaluator_mean, &job.opts.evaluator_std,
-                           &job.opts.glove_vectors, &job.opts.glove_words})
-      *p = c.in_work_dir(*p);
+    job.opts.evaluator = c.in_work_dir(c.evaluate.evaluator);
     job.instruct = c.instruct;
     job.output_dir = c.in_work_dir(c.evaluate.output);
     EvaluateReport r = run_evaluate(job);
     std::cout << report_markdown(r, "MotionGPT evaluation (" + c.run.name + ")");
-    return 0;
-  };
-  return s;
-}
-
-Stage make_evaluator_import_command() {
-  Stage s;
-  s.name = "evaluator-import";
-  s.summary = "check a converted T2M evaluator (safetensors) and install it for evaluate";
-  s.usage =
-      "Every tensor name and shape is checked against the text, motion and movement\n"
-      "encoders; the file is then copied to --out (default <work_dir>/evaluator.safetensors).";
-  s.flags = {{"weights", "converted evaluator safetensors", true, ""},
-             {"out", "destination", true, ""}};
-  s.run = [](const Config& c, const StageArgs& a) {
-    if (!a.has("weights")) throw bad_input("missing --weights FILE").field("evaluator-import");
-    const std::string out = a.has("out") ? a.get("out") : c.in_work_dir("evaluator.safetensors");
-    const int dim = c.data.source == "kit" ? 251 : 263;
-    int64_t tensors = import_evaluator(a.get("weights"), out, dim);
-    spdlog::info("evaluator-import: {} tensors checked, written to {}", tensors, out);
     return 0;
   };
   return s;

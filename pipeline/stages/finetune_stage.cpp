@@ -2,12 +2,6 @@
 // data-parallel by every rank of an MPI job. Started without an MPI launcher and with
 // finetune.ranks > 1 (e.g. by `pipeline run`), it re-executes itself under
 // `mpirun -np ranks` with the resolved config and returns mpirun's exit code.
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <csignal>
 #include <filesystem>
 
 #include "core/atomic_file.h"
@@ -15,11 +9,11 @@
 #include "core/log.h"
 #include "core/sha256.h"
 #include "pipeline/config/result_config.h"
+#include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/finetune/finetune.h"
 
-extern char** environ;
 
 namespace mg {
 
@@ -66,51 +60,16 @@ FinetuneJob make_job(const Config& c, const StageArgs& args) {
   return job;
 }
 
-pid_t g_child = 0;
-void forward_signal(int sig) {
-  if (g_child > 0) ::kill(g_child, sig);
-}
-
-// Runs `argv` and waits for it, passing SIGTERM/SIGINT on; returns its exit code.
-int spawn_and_wait(const std::vector<std::string>& argv) {
-  std::vector<char*> cargv;
-  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
-  cargv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawnp(&pid, cargv[0], nullptr, nullptr, cargv.data(), environ) != 0)
-    throw bad_input("cannot start '" + argv[0] + "'").field("finetune.mpirun")
-        .hint("install OpenMPI or set finetune.mpirun to the launcher's path");
-  g_child = pid;
-  std::signal(SIGTERM, forward_signal);
-  std::signal(SIGINT, forward_signal);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  std::signal(SIGTERM, SIG_DFL);
-  std::signal(SIGINT, SIG_DFL);
-  g_child = 0;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
-
-int launch_under_mpirun(const Config& c, const StageArgs& args) {
-  const std::string out = output_dir_of(c);
-  make_dirs(out);
-  const std::string config_file = out + "/config.yaml";
-  write_file_atomically(config_file, dump_config(c));
-  std::vector<std::string> argv = {c.finetune.mpirun, "--allow-run-as-root", "--oversubscribe",
-                                   "-np", std::to_string(c.finetune.ranks),
-                                   std::filesystem::read_symlink("/proc/self/exe").string(),
-                                   "finetune", "--config", config_file};
-  if (!args.get("resume").empty()) argv.insert(argv.end(), {"--resume", args.get("resume")});
-  if (args.has("allow-resume-mismatch")) argv.push_back("--allow-resume-mismatch");
-  spdlog::info("finetune: launching {} ranks: {} -np {} ... --config {}", c.finetune.ranks,
-               c.finetune.mpirun, c.finetune.ranks, config_file);
-  return spawn_and_wait(argv);
+int launch_finetune(const Config& c, const StageArgs& args) {
+  std::vector<std::string> extra;
+  if (!args.get("resume").empty()) extra.insert(extra.end(), {"--resume", args.get("resume")});
+  if (args.has("allow-resume-mismatch")) extra.push_back("--allow-resume-mismatch");
+  return launch_under_mpirun(c, "finetune", c.finetune.ranks, c.finetune.mpirun, "finetune.mpirun", output_dir_of(c),
+                             extra);
 }
 
 int run_finetune_stage(const Config& c, const StageArgs& args) {
-  if (!launched_by_mpi() && c.finetune.ranks > 1) return launch_under_mpirun(c, args);
+  if (!launched_by_mpi() && c.finetune.ranks > 1) return launch_finetune(c, args);
   std::unique_ptr<Communicator> comm = make_communicator();
   init_logging(comm->size() > 1 ? comm->rank() : -1, c.run.log_level);
   if (comm->size() != c.finetune.ranks && comm->is_root())

@@ -65,6 +65,7 @@ std::vector<PromptSpec> split_prompts(const Config& c, const GenerateJob& job) {
       SplitMix64 rng(job.seed, {uint64_t(s), uint64_t(task), 99});
       for (int16_t v : choose_condition(task, seq, size_t(codes.length(s)), c.instruct, rng)) p.condition.push_back(v);
       if (task != TaskKind::T2M && p.condition.empty()) continue;
+      p.seed_key = uint64_t(prompts.size());
       prompts.push_back(std::move(p));
       ++made;
     }

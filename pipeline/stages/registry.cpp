@@ -6,6 +6,7 @@ const std::vector<Stage>& all_stages() {
   // Pipeline stages in the order `pipeline run` executes them, then commands.
   static const std::vector<Stage> stages = {
       make_prepare_stage(),
+      make_evaluator_train_stage(),
       make_vqvae_train_stage(),
       make_tokenize_stage(),
       make_instruct_stage(),

@@ -7,6 +7,7 @@
 namespace mg {
 
 Stage make_prepare_stage();
+Stage make_evaluator_train_stage();
 Stage make_vqvae_train_stage();
 Stage make_tokenize_stage();
 Stage make_instruct_stage();

@@ -22,12 +22,14 @@ double column_mean(const ExtractedMotion& m, int col) {
 TEST(SyntheticFeatures, EveryClipExtractsToFiniteFeatures) {
   SyntheticOptions o;
   o.clips_per_family = 6;
+  o.framing = 0;  // the walk checks below measure the captioned action
   for (const RawClip& c : generate_synthetic(o)) {
     const ExtractedMotion m =
         extract_features(c.positions, c.frames, humanml3d_skeleton(), humanml3d_target_offsets(), c.id);
     ASSERT_EQ(m.rows, c.frames - 1) << c.id;
     ASSERT_EQ(m.dim, kDim);
     for (float v : m.features) ASSERT_TRUE(std::isfinite(v)) << c.id;
+    ASSERT_TRUE(std::isfinite(column_mean(m, 0))) << c.id;
     if (c.id.rfind("walk", 0) == 0) {
       // dim 2: forward root velocity in the facing frame; 259-262: foot contacts.
       const double forward = column_mean(m, 2);

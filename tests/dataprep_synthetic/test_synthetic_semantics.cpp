@@ -13,10 +13,12 @@ namespace {
 
 using test::joint_at;
 
-// All clips of one family (24 each: enough to see every parameter value).
+// All clips of one family (24 each: enough to see every parameter value), without the
+// uncaptioned framing: these tests measure what the captions describe.
 std::vector<RawClip> family(const std::string& name) {
   SyntheticOptions o;
   o.clips_per_family = 24;
+  o.framing = 0;
   const auto& fams = synthetic_families();
   const int f = static_cast<int>(std::find(fams.begin(), fams.end(), name) - fams.begin());
   EXPECT_LT(f, static_cast<int>(fams.size())) << name;
@@ -182,6 +184,58 @@ TEST(SyntheticText, ArmRaisesGoWhereSaid) {
     };
     EXPECT_EQ(test::count_runs(c, up), test::caption_count(c)) << c.id << ": " << c.captions[0].text;
   }
+}
+
+// The framing adds uncaptioned lead-ins and tails around the very same action: every
+// action frame and caption is unchanged, and the first and last poses of clips that say
+// the same thing now differ, so a pose condition carries what the text cannot.
+TEST(SyntheticFraming, LeadInsAndTailsSurroundTheUnchangedAction) {
+  SyntheticOptions plain, framed;
+  plain.clips_per_family = framed.clips_per_family = 24;
+  plain.framing = 0;
+  framed.framing = 0.75;
+  int with_lead = 0, with_tail = 0;
+  double spread_plain = 0, spread_framed = 0;
+  std::vector<RawClip> a_all, b_all;
+  for (int k = 0; k < 240; k += 3) {
+    const RawClip a = synthetic_clip(plain, k), b = synthetic_clip(framed, k);
+    ASSERT_EQ(a.captions.size(), b.captions.size()) << a.id;
+    for (size_t i = 0; i < a.captions.size(); ++i) EXPECT_EQ(a.captions[i].text, b.captions[i].text);
+    ASSERT_GE(b.frames, a.frames) << a.id;
+    // The action's frames appear unchanged at some offset.
+    int64_t offset = -1;
+    for (int64_t o = 0; o + a.frames <= b.frames && offset < 0; ++o)
+      if (std::equal(a.positions.begin(), a.positions.end(), b.positions.begin() + o * 66)) offset = o;
+    ASSERT_GE(offset, 0) << a.id;
+    with_lead += offset > 0;
+    with_tail += offset + a.frames < b.frames;
+    a_all.push_back(a);
+    b_all.push_back(b);
+  }
+  EXPECT_GT(with_lead, 40);  // of 80 clips, ~75% framed at each end
+  EXPECT_GT(with_tail, 40);
+  EXPECT_LT(with_lead, 75);
+  // First poses, root-relative: pairwise spread within each family.
+  auto first_pose_distance = [](const RawClip& x, const RawClip& y) {
+    double d = 0;
+    for (int j = 1; j < 22; ++j)
+      for (int a = 0; a < 3; ++a) {
+        const double u = joint_at(x, 0, j)[a] - joint_at(x, 0, 0)[a], v = joint_at(y, 0, j)[a] - joint_at(y, 0, 0)[a];
+        if (a != 1) continue;  // height profile: free of the random heading
+        d += (u - v) * (u - v);
+      }
+    return std::sqrt(d);
+  };
+  int pairs = 0;
+  for (size_t i = 0; i < a_all.size(); ++i)
+    for (size_t j = i + 1; j < a_all.size(); ++j)
+      if (a_all[i].id.substr(0, 4) == a_all[j].id.substr(0, 4)) {
+        spread_plain += first_pose_distance(a_all[i], a_all[j]);
+        spread_framed += first_pose_distance(b_all[i], b_all[j]);
+        ++pairs;
+      }
+  ASSERT_GT(pairs, 0);
+  EXPECT_GT(spread_framed, 2 * spread_plain) << spread_framed / pairs << " vs " << spread_plain / pairs;
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include "core/error.h"
 
 #include "tests/common/test_env.h"
-#include "trainer/evaluate/metrics.h"
+#include "trainer/evaluator/metrics.h"
 #include "trainer/evaluate/pose_consistency.h"
 
 namespace mg {

@@ -6,7 +6,7 @@
 #include "core/error.h"
 #include "dataprep/npy/npy.h"
 #include "tests/common/test_env.h"
-#include "trainer/evaluate/t2m_evaluator.h"
+#include "trainer/evaluator/t2m_evaluator.h"
 
 namespace mg {
 namespace {

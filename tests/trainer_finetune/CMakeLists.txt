@@ -6,7 +6,7 @@ target_link_libraries(mg_test_tiny_finetune PUBLIC mg_trainer_llama mg_dataprep_
 mg_use_torch(mg_test_tiny_finetune)
 
 mg_test(test_trainer_finetune LABELS unit DEPS mg_trainer_finetune mg_test_tiny_finetune
-        SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_sampler.cpp
+        SOURCES
                 ${CMAKE_CURRENT_SOURCE_DIR}/test_micro_batch.cpp)
 mg_use_torch(test_trainer_finetune)
 

@@ -13,7 +13,7 @@
 #include "dataprep/npy/npy.h"
 #include "tests/common/test_env.h"
 #include "tests/trainer_vqvae/vqvae_test_util.h"
-#include "trainer/vqvae/motion_norm.h"
+#include "dataprep/motion/normalization.h"
 #include "trainer/vqvae/decode.h"
 #include "trainer/vqvae/tokenize.h"
 #include "trainer/vqvae/vqvae_import.h"

@@ -10,10 +10,10 @@
 #include "dataprep/npy/npy.h"
 #include "tests/common/test_env.h"
 #include "tests/trainer_vqvae/vqvae_test_util.h"
-#include "trainer/vqvae/motion_norm.h"
+#include "dataprep/motion/normalization.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/vqvae/vqvae_weights.h"
-#include "trainer/vqvae/window_sampler.h"
+#include "trainer/training/window_sampler.h"
 
 namespace mg {
 namespace {

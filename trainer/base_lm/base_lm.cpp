@@ -1,14 +1,21 @@
 #include "trainer/base_lm/base_lm.h"
 
+#include <spdlog/spdlog.h>
+
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "dataprep/h5/codes_file.h"
+#include "dataprep/h5/motions_file.h"
 #include "dataprep/tokenizer/tokenizer.h"
+#include "trainer/base_lm/pretrain.h"
 #include "trainer/llama/llama_model.h"
+#include "trainer/llama/peft_adapter.h"
 
 namespace mg {
 
-BaseLmReport create_base_lm(const std::string& dir, const std::string& tokenizer_path,
-                            const BaseLmOptions& o, uint64_t seed) {
+BaseLmReport create_base_lm(const std::string& dir, const BaseLmInputs& inputs, const BaseLmOptions& o,
+                            uint64_t seed) {
+  const std::string& tokenizer_path = inputs.tokenizer;
   Tokenizer tok(tokenizer_path);  // validates the file
   if (o.hidden_size % o.heads != 0)
     throw bad_input("hidden_size must be divisible by heads").field("base_lm.hidden_size");
@@ -27,9 +34,19 @@ BaseLmReport create_base_lm(const std::string& dir, const std::string& tokenizer
   c.bos_token_id = tok.bos_id();
   c.eos_token_id = tok.eos_id();
   make_dirs(dir);
-  write_random_llama(dir, c, seed, DType::F32);
-  write_file_atomically(dir + "/tokenizer.model", read_file(tokenizer_path));
   BaseLmReport r;
+  if (o.pretrain_steps > 0) {
+    const PretrainCorpus corpus(read_motions(inputs.motions), read_codes(inputs.codes), inputs.codes, seed);
+    LlamaModel model(c, random_llama_weights(c, seed), torch::kFloat32, "random base");
+    const PretrainReport p = pretrain_base(model, corpus, tok, o);
+    spdlog::info("base-lm: pretrained {} steps in {:.0f} s, loss {:.3f} -> {:.3f}", p.steps, p.seconds, p.first_loss,
+                 p.last_loss);
+    r.pretrain_loss = p.last_loss;
+    save_merged(dir, model, DType::F32);
+  } else {
+    write_random_llama(dir, c, seed, DType::F32);
+  }
+  write_file_atomically(dir + "/tokenizer.model", read_file(tokenizer_path));
   r.vocab_size = c.vocab_size;
   r.parameters = 2 * c.vocab_size * c.hidden_size +
                  c.num_hidden_layers * (c.hidden_size * c.head_dim * (2 * c.num_attention_heads + 2 * c.num_key_value_heads) +

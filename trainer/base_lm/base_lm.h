@@ -9,13 +9,20 @@ namespace mg {
 struct BaseLmReport {
   int64_t vocab_size = 0;
   int64_t parameters = 0;
+  double pretrain_loss = 0;  // mean token loss of the last pretraining step (0 = none)
 };
 
-// Writes config.json + model.safetensors (float32) + tokenizer.model (a byte copy of
-// `tokenizer_path`, so instructions made with it match the model's tokenizer hash)
-// into `dir`. mg::Error (BadInput) if the tokenizer is missing or not SentencePiece, or
-// the sizes are inconsistent (hidden not divisible by heads, heads by kv_heads).
-BaseLmReport create_base_lm(const std::string& dir, const std::string& tokenizer_path,
-                            const BaseLmOptions& opts, uint64_t seed);
+struct BaseLmInputs {
+  std::string tokenizer;        // the SentencePiece model the base is built around
+  std::string motions, codes;   // pretraining text (with opts.pretrain_steps)
+};
+
+// Writes config.json + model.safetensors (float32; random, or pretrained per
+// opts.pretrain_steps) + tokenizer.model (a byte copy of the tokenizer, so instructions
+// made with it match the model's tokenizer hash) into `dir`. mg::Error (BadInput) if the
+// tokenizer is missing or not SentencePiece, the sizes are inconsistent (hidden not
+// divisible by heads, heads by kv_heads) or the pretraining inputs are bad.
+BaseLmReport create_base_lm(const std::string& dir, const BaseLmInputs& inputs, const BaseLmOptions& opts,
+                            uint64_t seed);
 
 }  // namespace mg

@@ -2,127 +2,333 @@
 
 #include <spdlog/spdlog.h>
 
-#include "core/atomic_file.h"
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.h"
+#include "core/progress.h"
+#include "core/random.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
-#include "dataprep/instruct/conditions.h"
-#include "core/random.h"
-#include "trainer/evaluate/evaluate_items.h"
-#include "trainer/evaluate/metrics.h"
+#include "dataprep/motion/normalization.h"
+#include "trainer/evaluate/condition_match.h"
 #include "trainer/evaluate/pose_consistency.h"
 #include "trainer/evaluate/report.h"
-#include "trainer/vqvae/motion_norm.h"
+#include "trainer/evaluator/evaluator_trainer.h"
+#include "trainer/evaluator/metrics.h"
+#include "trainer/evaluator/text_motion_evaluator.h"
+#include "trainer/runtime/device.h"
 #include "trainer/vqvae/decode.h"
 
 namespace mg {
 namespace {
 
-// The reference's fallback for an answer without codes (section 6): code 1 repeated.
-std::vector<float> features_or_fallback(const SampleResult& r, const EvaluateJob& job,
-                                        const MotionDecoder& decoder, int64_t& frames) {
-  std::vector<float> f = r.features;
-  if (f.empty()) f = decoder.decode(std::vector<int64_t>(size_t(job.generate.opts.max_codes), 1)).features;
-  const int dim = int(job.generate.mean.size());
-  frames = int64_t(f.size()) / dim;
-  normalize_rows(f.data(), frames, dim, job.generate.mean, job.generate.std);
-  return f;
+constexpr uint64_t kOrderStream = 31, kRandomCodesStream = 32, kHalvesStream = 33, kDiversityStream = 34,
+                   kMmStream = 35;
+constexpr size_t kAnswerChunk = 64;  // prompts answered between progress updates
+
+// A decoded motion in feature units (the evaluator's input) and normalized (Recon's space).
+struct Motion {
+  std::vector<float> raw, norm;
+  int64_t frames = 0;
+};
+
+Motion decode(const EvaluationInputs& in, const std::vector<int64_t>& codes) {
+  DecodedMotion d = in.decoder->decode(codes);
+  Motion m{std::move(d.features), {}, d.frames};
+  m.norm = m.raw;
+  normalize_rows(m.norm.data(), m.frames, int(in.mean.size()), in.mean, in.std);
+  return m;
 }
 
-PoseError task_error(TaskKind task, const FeatureSeq& gen, const FeatureSeq& gt,
-                     const std::vector<int64_t>& key_positions) {
+// The reference's fallback for an answer without codes: code 1 repeated.
+std::vector<int64_t> codes_or_fallback(const Answer& a, int64_t max_codes) {
+  return a.codes.empty() ? std::vector<int64_t>(size_t(max_codes), 1) : a.codes;
+}
+
+PoseError task_error(TaskKind task, const FeatureSeq& gen, const FeatureSeq& gt, const std::vector<int64_t>& keys) {
   switch (task) {
     case TaskKind::Init: return initial_pose_error(gen, gt);
     case TaskKind::Last: return last_pose_error(gen, gt);
-    case TaskKind::Key: return key_pose_error(gen, gt, key_positions);
+    case TaskKind::Key: return key_pose_error(gen, gt, keys);
     case TaskKind::Inbetween: return inbetween_pose_error(gen, gt);
     case TaskKind::T2M: break;
   }
   throw internal_error("no pose error for t2m");
 }
 
-struct Accum {
-  std::vector<double> recon, vel, recon_text, vel_text, recon_vq, vel_vq;
-  int64_t failures = 0, failures_text = 0, items = 0;
+std::string row_name(TaskKind t) {
+  switch (t) {
+    case TaskKind::T2M: return "Text-only";
+    case TaskKind::Init: return "Text + initial pose";
+    case TaskKind::Last: return "Text + last pose";
+    case TaskKind::Key: return "Text + key poses";
+    case TaskKind::Inbetween: return "Text + initial and last poses";
+  }
+  return "";
+}
+
+// Answers `prompts` in chunks, advancing the progress line.
+std::vector<Answer> answer_all(AnswerSource& source, const std::vector<EvalPrompt>& prompts, Progress& progress) {
+  std::vector<Answer> out;
+  for (size_t b = 0; b < prompts.size(); b += kAnswerChunk) {
+    const std::vector<EvalPrompt> chunk(prompts.begin() + long(b),
+                                        prompts.begin() + long(std::min(prompts.size(), b + kAnswerChunk)));
+    for (Answer& a : source.answer(chunk)) out.push_back(std::move(a));
+    progress.advance(int64_t(chunk.size()));
+  }
+  return out;
+}
+
+// The evaluator's scores of motion sets against the items' ground truth and captions.
+class Scorer {
+ public:
+  Scorer(TextMotionEvaluator& ev, const std::vector<EvalItem>& items, const EvaluateOptions& o)
+      : ev_(ev), items_(items), o_(o) {
+    std::vector<MotionView> views;
+    for (const auto& it : items) views.push_back({it.raw.data(), it.frames, ev.feature_dim()});
+    gt_ = ev.embed_motions(views);
+  }
+
+  // The captions of a repeat and the order its R-Precision pools are cut from.
+  void begin_repeat(const std::vector<size_t>& captions, uint64_t order_seed) {
+    std::vector<std::vector<TaggedWord>> words;
+    for (size_t i = 0; i < items_.size(); ++i) words.push_back(items_[i].words[captions[i]]);
+    texts_ = ev_.embed_texts(words);
+    SplitMix64 rng(order_seed);
+    order_ = torch::tensor(shuffled_range(int64_t(items_.size()), rng));
+  }
+
+  torch::Tensor embed(const std::vector<Motion>& motions) const {
+    std::vector<MotionView> views;
+    for (const auto& m : motions) views.push_back({m.raw.data(), m.frames, ev_.feature_dim()});
+    return ev_.embed_motions(views);
+  }
+
+  // FID against the ground truth (or, for the real row, between two random halves of
+  // it), R-Precision and MM-Dist against the repeat's captions, Diversity.
+  std::map<std::string, double> score(const torch::Tensor& emb, uint64_t seed, bool real) const {
+    std::map<std::string, double> m;
+    if (real) {
+      SplitMix64 rng(seed, {kHalvesStream});
+      auto perm = torch::tensor(shuffled_range(emb.size(0), rng));
+      const int64_t half = emb.size(0) / 2;
+      m["FID"] = frechet_distance(emb.index_select(0, perm.narrow(0, 0, half)),
+                                  emb.index_select(0, perm.narrow(0, half, half)));
+    } else {
+      m["FID"] = frechet_distance(gt_, emb);
+    }
+    const RetrievalScore r = score_retrieval(texts_.index_select(0, order_), emb.index_select(0, order_),
+                                             int(o_.batch), "evaluate.batch");
+    m["R-Precision top-1"] = r.top1;
+    m["R-Precision top-2"] = r.top2;
+    m["R-Precision top-3"] = r.top3;
+    m["MM-Dist"] = r.mm_dist;
+    m["Diversity"] = diversity(emb, int(o_.diversity_pairs), seed_for(seed, {kDiversityStream}));
+    return m;
+  }
+
+  const torch::Tensor& ground_truth() const { return gt_; }
+
+ private:
+  TextMotionEvaluator& ev_;
+  const std::vector<EvalItem>& items_;
+  const EvaluateOptions& o_;
+  torch::Tensor gt_, texts_, order_;
 };
 
+struct TaskAccum {
+  std::vector<double> recon, vel, recon_text, vel_text, recon_vq, vel_vq, reproduced, gap_closed;
+  int64_t failures = 0, failures_text = 0;
+};
+
+double mean_of(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / double(v.size());
+}
+
+MetricValue over_repeats(const std::vector<double>& v) {
+  const MeanInterval m = mean_interval(v);
+  return {m.mean, m.interval};
+}
+
 }  // namespace
+
+EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source, const EvaluateOptions& o,
+                                const InstructOptions& instruct) {
+  std::vector<TaskKind> tasks;
+  for (const auto& t : o.tasks) {
+    const TaskKind k = parse_task(t);
+    if (k == TaskKind::T2M) throw bad_input("lists t2m, which is always evaluated").field("evaluate.tasks");
+    tasks.push_back(k);
+  }
+  const std::vector<EvalItem>& items = in.items;
+  const size_t n = items.size(), stride = tasks.size() + 1;
+  const int dim = int(in.mean.size());
+  std::unique_ptr<Scorer> scorer;
+  EvaluateReport report;
+  report.items = int64_t(n);
+  report.repeats = o.repeats;
+  if (!in.evaluator) {
+    report.evaluator_note = "No evaluator is configured (evaluate.evaluator), so FID, R-Precision, MM-Dist, "
+                            "Diversity and MultiModality were not computed: train one with evaluator-train "
+                            "(evaluator_train.enabled) or install the released one with evaluator-import.";
+  } else if (int64_t(n) < o.batch) {
+    report.evaluator_note = "The split has " + std::to_string(n) + " motions, fewer than one R-Precision pool of " +
+                            std::to_string(o.batch) + " (evaluate.batch): the evaluator metrics were not computed.";
+  } else {
+    scorer = std::make_unique<Scorer>(*in.evaluator, items, o);
+  }
+  const bool mm = scorer && o.mm_texts > 0;
+  const int64_t mm_items = std::min<int64_t>(o.mm_texts, int64_t(n));
+  Progress progress("evaluate", o.repeats * int64_t(n * stride) + (mm ? mm_items * o.mm_generations * int64_t(stride) : 0),
+                    "answers");
+
+  // The floor: the VQ-VAE's own reconstruction of the ground-truth codes.
+  std::vector<Motion> floor;
+  for (const auto& it : items) floor.push_back(decode(in, it.codes));
+  const torch::Tensor floor_emb = scorer ? scorer->embed(floor) : torch::Tensor();
+
+  std::map<std::string, std::map<std::string, std::vector<double>>> rows;  // row -> metric -> per repeat
+  std::vector<TaskAccum> acc(tasks.size());
+  for (int64_t rep = 0; rep < o.repeats; ++rep) {
+    const std::vector<EvalPrompt> prompts = repeat_prompts(items, tasks, rep, in.seed, instruct);
+    const std::vector<Answer> answers = answer_all(source, prompts, progress);
+    std::vector<Motion> motions;
+    for (const Answer& a : answers) motions.push_back(decode(in, codes_or_fallback(a, in.max_codes)));
+    std::vector<std::vector<double>> recon(tasks.size()), vel(tasks.size()), recon_t(tasks.size()),
+        vel_t(tasks.size()), recon_f(tasks.size()), vel_f(tasks.size()), hit(tasks.size());
+    for (size_t i = 0; i < n; ++i) {
+      const FeatureSeq gt{items[i].features.data(), items[i].frames, dim};
+      const FeatureSeq fl{floor[i].norm.data(), floor[i].frames, dim};
+      const Motion& text = motions[i * stride];
+      const FeatureSeq text_seq{text.norm.data(), text.frames, dim};
+      for (size_t k = 0; k < tasks.size(); ++k) {
+        const EvalPrompt& p = prompts[i * stride + 1 + k];
+        const Answer& a = answers[i * stride + 1 + k];
+        const Motion& g = motions[i * stride + 1 + k];
+        const PoseError c = task_error(tasks[k], {g.norm.data(), g.frames, dim}, gt, p.key_positions);
+        const PoseError t = task_error(tasks[k], text_seq, gt, p.key_positions);
+        const PoseError f = task_error(tasks[k], fl, gt, p.key_positions);
+        recon[k].push_back(c.recon), vel[k].push_back(c.vel);
+        recon_t[k].push_back(t.recon), vel_t[k].push_back(t.vel);
+        recon_f[k].push_back(f.recon), vel_f[k].push_back(f.vel);
+        const bool ok = reproduces_condition(tasks[k], a.codes, p.prompt.condition, instruct.init_codes,
+                                             instruct.last_codes);
+        hit[k].push_back(ok ? 1.0 : 0.0);
+        acc[k].failures += !a.parsed;
+        acc[k].failures_text += !answers[i * stride].parsed;
+        if (rep == 0 && int64_t(i) < o.report_samples)
+          report.samples.push_back({task_name(tasks[k]), p.prompt.text, p.prompt.condition, a.codes, items[i].codes, ok});
+      }
+    }
+    for (size_t k = 0; k < tasks.size(); ++k) {
+      TaskAccum& t = acc[k];
+      t.recon.push_back(mean_of(recon[k]));
+      t.vel.push_back(mean_of(vel[k]));
+      t.recon_text.push_back(mean_of(recon_t[k]));
+      t.vel_text.push_back(mean_of(vel_t[k]));
+      t.recon_vq.push_back(mean_of(recon_f[k]));
+      t.vel_vq.push_back(mean_of(vel_f[k]));
+      t.reproduced.push_back(mean_of(hit[k]));
+      const double gap = t.recon_text.back() - t.recon_vq.back();
+      t.gap_closed.push_back(gap > 0 ? (t.recon_text.back() - t.recon.back()) / gap : 0.0);
+    }
+    if (!scorer) continue;
+    std::vector<size_t> captions;
+    for (size_t i = 0; i < n; ++i) captions.push_back(prompts[i * stride].caption);
+    scorer->begin_repeat(captions, seed_for(in.seed, {kOrderStream, uint64_t(rep)}));
+    const uint64_t rep_seed = seed_for(in.seed, {uint64_t(rep)});
+    auto add = [&](const std::string& row, const std::map<std::string, double>& m) {
+      for (const auto& [k, v] : m) rows[row][k].push_back(v);
+    };
+    add("Real motion", scorer->score(scorer->ground_truth(), rep_seed, true));
+    add("VQ-VAE reconstruction", scorer->score(floor_emb, rep_seed, false));
+    std::vector<Motion> random;
+    for (size_t i = 0; i < n; ++i) {
+      SplitMix64 rng(in.seed, {kRandomCodesStream, uint64_t(rep), uint64_t(i)});
+      std::vector<int64_t> codes(items[i].codes.size());
+      for (int64_t& c : codes) c = int64_t(rng.below(uint64_t(in.decoder->nb_code())));
+      random.push_back(decode(in, codes));
+    }
+    add("Random codes", scorer->score(scorer->embed(random), rep_seed, false));
+    for (size_t k = 0; k < stride; ++k) {
+      std::vector<Motion> set;
+      for (size_t i = 0; i < n; ++i) set.push_back(motions[i * stride + k]);
+      add(row_name(k == 0 ? TaskKind::T2M : tasks[k - 1]), scorer->score(scorer->embed(set), rep_seed, false));
+    }
+  }
+
+  if (scorer) {
+    for (const char* name : {"Real motion", "VQ-VAE reconstruction", "Random codes"}) {
+      MotionRow row{name, "", {}};
+      for (const auto& [k, v] : rows[name]) row.metrics[k] = over_repeats(v);
+      report.rows.push_back(row);
+    }
+    for (size_t k = 0; k < stride; ++k) {
+      const TaskKind task = k == 0 ? TaskKind::T2M : tasks[k - 1];
+      MotionRow row{row_name(task), task_name(task), {}};
+      for (const auto& [m, v] : rows[row_name(task)]) row.metrics[m] = over_repeats(v);
+      if (mm) {
+        SplitMix64 rng(in.seed, {kMmStream, uint64_t(task)});
+        std::vector<size_t> chosen;
+        for (int64_t i : shuffled_range(int64_t(n), rng))
+          if (int64_t(chosen.size()) < mm_items) chosen.push_back(size_t(i));
+        const auto prompts = multimodality_prompts(items, chosen, task, o.mm_generations, in.seed, instruct);
+        std::vector<Motion> set;
+        for (const Answer& a : answer_all(source, prompts, progress))
+          set.push_back(decode(in, codes_or_fallback(a, in.max_codes)));
+        auto emb = scorer->embed(set);
+        const double v = multimodality(emb.view({mm_items, o.mm_generations, emb.size(1)}), int(o.mm_pairs),
+                                       seed_for(in.seed, {kMmStream, uint64_t(task), 1}));
+        row.metrics["MultiModality"] = {v, 0.0};
+      }
+      report.rows.push_back(row);
+    }
+  }
+  progress.finish();
+  for (size_t k = 0; k < tasks.size(); ++k) {
+    const TaskAccum& a = acc[k];
+    TaskConsistency t;
+    t.task = task_name(tasks[k]);
+    t.items = int64_t(n);
+    t.recon = over_repeats(a.recon);
+    t.vel = over_repeats(a.vel);
+    t.recon_text = over_repeats(a.recon_text);
+    t.vel_text = over_repeats(a.vel_text);
+    t.recon_vq = over_repeats(a.recon_vq);
+    t.vel_vq = over_repeats(a.vel_vq);
+    t.reproduced = over_repeats(a.reproduced);
+    t.gap_closed = over_repeats(a.gap_closed);
+    t.parse_failures = a.failures;
+    t.parse_failures_text = a.failures_text;
+    report.tasks.push_back(t);
+  }
+  return report;
+}
 
 EvaluateReport run_evaluate(const EvaluateJob& job) {
   const MotionsFile motions = read_motions(job.motions_path);
   const CodesFile codes = read_codes(job.codes_path);
-  std::vector<EvalItem> items = select_eval_items(motions, codes, job.opts, job.codes_path);
-  std::vector<TaskKind> tasks;
-  for (const auto& t : job.opts.tasks) {
-    TaskKind k = parse_task(t);
-    if (k == TaskKind::T2M) throw bad_input("evaluate.tasks lists t2m: pose consistency needs a condition").field("evaluate.tasks");
-    tasks.push_back(k);
+  EvaluationInputs in;
+  in.items = select_eval_items(motions, codes, job.opts, job.codes_path);
+  const MotionGenerator generator(job.generate);
+  in.decoder = &generator.decoder();
+  std::unique_ptr<TextMotionEvaluator> evaluator;
+  if (!job.opts.evaluator.empty()) {
+    evaluator = std::make_unique<TextMotionEvaluator>(evaluator_files(job.opts.evaluator), motions.feature_dim,
+                                                      resolve_device(job.generate.device));
+    in.evaluator = evaluator.get();
   }
-  const int dim = int(job.generate.mean.size());
-  std::vector<Accum> acc(tasks.size());
-  EvaluateReport report;
-  report.items = int64_t(items.size());
-  report.repeats = job.opts.repeats;
-  const MotionDecoder decoder(job.generate.vqvae_weights, job.generate.vqvae, job.generate.mean,
-                              job.generate.std, job.generate.device);
-  std::vector<std::vector<float>> vq_floor(items.size());
-  for (size_t i = 0; i < items.size(); ++i) {
-    DecodedMotion m = decoder.decode(items[i].codes);
-    vq_floor[i] = m.features;
-    normalize_rows(vq_floor[i].data(), m.frames, dim, job.generate.mean, job.generate.std);
-  }
-  for (int64_t rep = 0; rep < job.opts.repeats; ++rep) {
-    std::vector<PromptSpec> prompts;
-    std::vector<std::vector<int64_t>> keys;  // key positions per (item, task)
-    for (size_t i = 0; i < items.size(); ++i) {
-      prompts.push_back({"i" + std::to_string(i) + "_text", items[i].caption, TaskKind::T2M, {}});
-      for (TaskKind t : tasks) {
-        SplitMix64 rng(job.generate.seed + uint64_t(rep), {uint64_t(i), uint64_t(t)});
-        std::vector<int16_t> c16(items[i].codes.begin(), items[i].codes.end());
-        std::vector<size_t> pos;
-        if (t == TaskKind::Key) pos = sample_key_positions(c16.size(), job.instruct.key_min, job.instruct.key_max, rng);
-        std::vector<int64_t> cond;
-        if (t == TaskKind::Key) for (size_t p : pos) cond.push_back(items[i].codes[p]);
-        else for (int16_t c : choose_condition(t, c16.data(), c16.size(), job.instruct, rng)) cond.push_back(c);
-        prompts.push_back({"i" + std::to_string(i) + "_" + task_name(t), items[i].caption, t, cond});
-        keys.emplace_back(pos.begin(), pos.end());
-      }
-    }
-    GenerateJob gen = job.generate;
-    gen.seed = job.generate.seed + uint64_t(rep) * 7919;
-    auto results = run_generate(gen, prompts, /*write_files=*/false);
-    const size_t stride = tasks.size() + 1;
-    for (size_t i = 0; i < items.size(); ++i) {
-      FeatureSeq gt{items[i].features.data(), int64_t(items[i].features.size()) / dim, dim};
-      FeatureSeq floor{vq_floor[i].data(), int64_t(vq_floor[i].size()) / dim, dim};
-      int64_t tf = 0;
-      const SampleResult& text_only = results[i * stride];
-      std::vector<float> text_feats = features_or_fallback(text_only, job, decoder, tf);
-      FeatureSeq text_seq{text_feats.data(), tf, dim};
-      for (size_t k = 0; k < tasks.size(); ++k) {
-        const SampleResult& r = results[i * stride + 1 + k];
-        int64_t gf = 0;
-        std::vector<float> g = features_or_fallback(r, job, decoder, gf);
-        const auto& key_pos = keys[i * tasks.size() + k];
-        PoseError c = task_error(tasks[k], {g.data(), gf, dim}, gt, key_pos);
-        PoseError t = task_error(tasks[k], text_seq, gt, key_pos);
-        PoseError v = task_error(tasks[k], floor, gt, key_pos);
-        Accum& a = acc[k];
-        a.recon.push_back(c.recon); a.vel.push_back(c.vel);
-        a.recon_text.push_back(t.recon); a.vel_text.push_back(t.vel);
-        a.recon_vq.push_back(v.recon); a.vel_vq.push_back(v.vel);
-        a.failures += !r.strict_ok;
-        a.failures_text += !text_only.strict_ok;
-        a.items += 1;
-      }
-    }
-  }
-  for (size_t k = 0; k < tasks.size(); ++k)
-    report.tasks.push_back(summarize_consistency(task_name(tasks[k]), acc[k].recon, acc[k].vel,
-                                                 acc[k].recon_text, acc[k].vel_text, acc[k].recon_vq,
-                                                 acc[k].vel_vq, acc[k].failures, acc[k].failures_text,
-                                                 int64_t(items.size())));
-  add_evaluator_metrics(job, motions, items, report);
+  in.mean = job.generate.mean;
+  in.std = job.generate.std;
+  in.max_codes = job.generate.opts.max_codes;
+  in.seed = job.generate.seed;
+  GeneratorAnswers answers(generator);
+  spdlog::info("evaluate: {} {} motions x {} repeats, tasks t2m + {}", in.items.size(), job.opts.split,
+               job.opts.repeats, fmt::join(job.opts.tasks, ", "));
+  EvaluateReport report = evaluate_answers(in, answers, job.opts, job.instruct);
   write_report(job.output_dir, report);
   return report;
 }

@@ -1,18 +1,29 @@
 #pragma once
-// `evaluate`: pose consistency of the conditioned tasks (Table 5 protocol, with and
-// without the condition, plus the VQ-VAE floor) and, with evaluator weights, the
-// text-to-motion metrics (FID, R-Precision top-1/2/3, MM-Dist, Diversity,
-// MultiModality), each over `repeats` runs with 95% intervals. Writes report.json and
+// `evaluate` (docs/method.md#evaluation): for every test motion and repeat, the text-only
+// prompt and each pose task's prompt with the same caption; then
+//   - with an evaluator: FID, R-Precision top-1/2/3, MM-Dist, Diversity (and, once,
+//     MultiModality) for text-only and every pose task (the paper's Tables 1-2), beside
+//     the reference rows: real motions, the VQ-VAE's reconstruction of their codes, and
+//     motions decoded from random codes;
+//   - for every pose task: Recon / Vel with and without the condition and the VQ floor
+//     (Table 5), the share of answers that reproduce the condition at its place, and the
+//     share of the text-only-to-floor gap the condition closes.
+// Each value is the mean and 95% interval over `repeats`. Writes report.json and
 // report.md into the output folder.
 #include <map>
 #include <string>
 #include <vector>
 
 #include "dataprep/instruct/instruct_options.h"
+#include "trainer/evaluate/answer_source.h"
+#include "trainer/evaluate/evaluate_items.h"
 #include "trainer/evaluate/evaluate_options.h"
 #include "trainer/generate/generate.h"
 
 namespace mg {
+
+class MotionDecoder;
+class TextMotionEvaluator;
 
 struct EvaluateJob {
   GenerateJob generate;         // model, adapter, VQ-VAE, sampling (files are not written)
@@ -26,24 +37,55 @@ struct MetricValue {
   double mean = 0, interval = 0;
 };
 
+// One row of Tables 1-2: a set of motions scored by the evaluator.
+struct MotionRow {
+  std::string name;             // "Real motion", "Text-only", "Text + initial pose", ...
+  std::string task;             // "" for the reference rows, else t2m / init / last / key
+  std::map<std::string, MetricValue> metrics;  // "FID", "R-Precision top-1", ..., "MM-Dist",
+                                               // "Diversity", "MultiModality"
+};
+
 struct TaskConsistency {
   std::string task;
   int64_t items = 0;
   MetricValue recon, vel;            // with the pose condition
   MetricValue recon_text, vel_text;  // text-only prompt, same caption and windows
   MetricValue recon_vq, vel_vq;      // the VQ-VAE's own reconstruction of the GT codes
+  MetricValue reproduced;            // share of answers with the condition at its place
+  MetricValue gap_closed;            // (Recon_text - Recon) / (Recon_text - Recon_vq)
   int64_t parse_failures = 0, parse_failures_text = 0;
 };
 
+struct SampleAnswer {
+  std::string task, caption;
+  std::vector<int64_t> condition, answer, truth;
+  bool reproduced = false;
+};
+
 struct EvaluateReport {
+  std::vector<MotionRow> rows;       // empty without an evaluator
   std::vector<TaskConsistency> tasks;
-  std::map<std::string, MetricValue> t2m_metrics;  // empty without evaluator weights
-  std::string evaluator_note;                      // why t2m metrics are absent
+  std::vector<SampleAnswer> samples;
+  std::string evaluator_note;        // why rows are absent
   int64_t items = 0, repeats = 0;
 };
 
+// What an evaluation measures against: the items, the VQ-VAE decoder (for the answers'
+// motions, the floor and the random-codes row) and the evaluator (nullptr = none).
+struct EvaluationInputs {
+  std::vector<EvalItem> items;
+  const MotionDecoder* decoder = nullptr;
+  TextMotionEvaluator* evaluator = nullptr;
+  std::vector<float> mean, std;      // the VQ-VAE normalization
+  int64_t max_codes = 49;            // length of the fallback answer for an unparsable one
+  uint64_t seed = 1234;
+};
+
+// The measurement itself, for any answer source (tests use stubs).
+EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& answers, const EvaluateOptions& opts,
+                                const InstructOptions& instruct);
+
+// Loads everything of `job`, answers with the fine-tuned model, writes the report.
 EvaluateReport run_evaluate(const EvaluateJob& job);
-// The report as Markdown (what report.md holds).
-std::string report_markdown(const EvaluateReport& r, const std::string& title);
 
 }  // namespace mg

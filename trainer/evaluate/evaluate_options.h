@@ -1,5 +1,7 @@
 #pragma once
-// `evaluate:` — metrics and report (issue 7; MOTIONGPT_REFERENCE.md section 7).
+// `evaluate:` — metrics and report (docs/method.md#evaluation). Defaults are the paper
+// protocol's: the whole test split, 20 repeats, R-Precision in pools of 32, Diversity over
+// 300 pairs, MultiModality over 100 texts x 30 generations.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -10,20 +12,20 @@ struct EvaluateOptions {
   std::string output = "evaluate";     // report.md, report.json (relative to run.work_dir)
   std::string split = "test";
   int64_t max_items = 0;               // test motions evaluated (0 = all)
-  // Pose consistency (Table 5): tasks with a condition, each also run text-only.
+  // Pose tasks measured beside text-only (t2m is always measured): each is also asked
+  // text-only with the same caption, for Recon / Vel against the same windows.
   std::vector<std::string> tasks = {"init", "last", "key"};
-  int64_t repeats = 1;                 // full repetitions (the reference: 3; T2M-GPT: 20)
-  // T2M evaluator (FID, R-Precision, MM-Dist, Diversity, MultiModality). Without
-  // weights these are skipped and the report says so.
-  std::string evaluator;               // safetensors from `evaluator-import`; "" = none
-  std::string evaluator_mean, evaluator_std;  // .npy evaluator "meta" statistics
-  std::string glove_vectors;           // (V, 300) .npy
-  std::string glove_words;             // V lines, one word each
-  int64_t batch = 32;                  // R-Precision batch size
+  int64_t repeats = 20;                // full repetitions; mean and 95% interval over them
+  // The text-motion evaluator (FID, R-Precision, MM-Dist, Diversity, MultiModality): a
+  // folder written by `evaluator-train` or `evaluator-import` ("" = none: the report
+  // says these metrics were not computed).
+  std::string evaluator;
+  int64_t batch = 32;                  // R-Precision pool size
   int64_t diversity_pairs = 300;
-  int64_t mm_texts = 0;                // MultiModality texts (100 in the papers; 0 = off)
+  int64_t mm_texts = 100;              // MultiModality texts (0 = off)
   int64_t mm_generations = 30;
   int64_t mm_pairs = 10;
+  int64_t report_samples = 3;          // answers shown per task in report.md
 };
 
 }  // namespace mg

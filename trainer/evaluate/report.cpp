@@ -4,20 +4,47 @@
 
 #include "core/atomic_file.h"
 #include "core/json.h"
-#include "trainer/evaluate/metrics.h"
 
 namespace mg {
 namespace {
 
-MetricValue over_repeats(const std::vector<double>& v, int64_t per_repeat) {
-  std::vector<double> means;
-  for (size_t b = 0; b + size_t(per_repeat) <= v.size(); b += size_t(per_repeat)) {
-    double s = 0;
-    for (size_t i = b; i < b + size_t(per_repeat); ++i) s += v[i];
-    means.push_back(s / double(per_repeat));
-  }
-  MeanInterval m = mean_interval(means);
-  return {m.mean, m.interval};
+const char* const kColumns[] = {"FID",         "R-Precision top-1", "R-Precision top-2", "R-Precision top-3",
+                                "MM-Dist",     "Diversity",         "MultiModality"};
+
+// MotionGPT-13B on HumanML3D test with the released evaluator (the paper's Tables 1, 2
+// and 5), for comparison only: other data, other evaluator, other model size.
+struct PaperRow {
+  const char* row;
+  const char* values;  // FID / MM-Dist / Diversity
+};
+const PaperRow kPaperRows[] = {{"Real motion", "0.002 / 2.974 / 9.503"},
+                               {"Text-only", "0.567 / 3.775 / 9.006"},
+                               {"Text + initial pose", "0.520 / 3.844 / 9.588"},
+                               {"Text + last pose", "0.591 / 3.718 / 9.251"},
+                               {"Text + key poses", "0.367 / 3.598 / 9.176"}};
+struct PaperDrop {
+  const char* task;
+  const char* drop;  // Recon with the condition vs text-only
+};
+const PaperDrop kPaperDrops[] = {{"init", "-44%"}, {"last", "-65%"}, {"key", "-33%"}};
+
+std::string fmt(const MetricValue& v, int repeats, const char* spec = "%.3f") {
+  char a[32], b[32];
+  std::snprintf(a, sizeof a, spec, v.mean);
+  if (repeats <= 1 || v.interval == 0) return a;
+  std::snprintf(b, sizeof b, spec, v.interval);
+  return std::string(a) + " ± " + b;
+}
+
+std::string percent(const MetricValue& v, int repeats) {
+  MetricValue p{100 * v.mean, 100 * v.interval};
+  return fmt(p, repeats, "%.0f") + "%";
+}
+
+std::string codes_text(const std::vector<int64_t>& c, size_t limit = 12) {
+  std::string s;
+  for (size_t i = 0; i < c.size() && i < limit; ++i) s += (i ? "," : "") + std::to_string(c[i]);
+  return c.size() > limit ? s + ",…" : s;
 }
 
 Json value_json(const MetricValue& v) {
@@ -27,57 +54,61 @@ Json value_json(const MetricValue& v) {
   return j;
 }
 
-std::string fmt(const MetricValue& v, int repeats) {
-  char buf[64];
-  if (repeats > 1) std::snprintf(buf, sizeof buf, "%.4f ± %.4f", v.mean, v.interval);
-  else std::snprintf(buf, sizeof buf, "%.4f", v.mean);
-  return buf;
-}
-
 }  // namespace
-
-TaskConsistency summarize_consistency(const std::string& task, const std::vector<double>& recon,
-                                      const std::vector<double>& vel, const std::vector<double>& recon_text,
-                                      const std::vector<double>& vel_text, const std::vector<double>& recon_vq,
-                                      const std::vector<double>& vel_vq, int64_t failures,
-                                      int64_t failures_text, int64_t per_repeat) {
-  TaskConsistency t;
-  t.task = task;
-  t.items = per_repeat;
-  t.recon = over_repeats(recon, per_repeat);
-  t.vel = over_repeats(vel, per_repeat);
-  t.recon_text = over_repeats(recon_text, per_repeat);
-  t.vel_text = over_repeats(vel_text, per_repeat);
-  t.recon_vq = over_repeats(recon_vq, per_repeat);
-  t.vel_vq = over_repeats(vel_vq, per_repeat);
-  t.parse_failures = failures;
-  t.parse_failures_text = failures_text;
-  return t;
-}
 
 std::string report_markdown(const EvaluateReport& r, const std::string& title) {
   const int reps = int(r.repeats);
-  std::string md = "# " + title + "\n\n" + std::to_string(r.items) + " test motions, " +
-                   std::to_string(r.repeats) + " repeat(s)" +
-                   (reps > 1 ? "; values are mean ± 95% interval over repeats" : "") + ".\n\n";
-  md += "## Pose consistency (Table 5 protocol; normalized features, lower is better)\n\n"
-        "| task | Recon text-only | Recon + condition | change | Vel text-only | Vel + condition | "
-        "VQ floor Recon / Vel | unparsed (cond / text) |\n|---|---|---|---|---|---|---|---|\n";
-  for (const auto& t : r.tasks) {
-    char change[32];
-    std::snprintf(change, sizeof change, "%+.1f%%",
-                  t.recon_text.mean > 0 ? 100.0 * (t.recon.mean / t.recon_text.mean - 1) : 0.0);
-    md += "| " + t.task + " | " + fmt(t.recon_text, reps) + " | " + fmt(t.recon, reps) + " | " + change +
-          " | " + fmt(t.vel_text, reps) + " | " + fmt(t.vel, reps) + " | " + fmt(t.recon_vq, 1) + " / " +
-          fmt(t.vel_vq, 1) + " | " + std::to_string(t.parse_failures) + " / " +
-          std::to_string(t.parse_failures_text) + " |\n";
-  }
-  md += "\n## Text-to-motion metrics (T2M evaluator)\n\n";
-  if (r.t2m_metrics.empty()) {
-    md += r.evaluator_note + "\n";
+  std::string md = "# " + title + "\n\n" + std::to_string(r.items) + " test motions, " + std::to_string(r.repeats) +
+                   " repeat(s)" + (reps > 1 ? "; values are mean ± 95% interval over repeats" : "") + ".\n\n";
+  md += "## Text-to-motion and pose-conditioned generation (paper Tables 1-2)\n\n";
+  if (r.rows.empty()) {
+    md += r.evaluator_note + "\n\n";
   } else {
-    md += "| metric | value |\n|---|---|\n";
-    for (const auto& [k, v] : r.t2m_metrics) md += "| " + k + " | " + fmt(v, reps) + " |\n";
+    md += "| motions | FID ↓ | R-Precision top-1 ↑ | top-2 ↑ | top-3 ↑ | MM-Dist ↓ | Diversity | MultiModality | "
+          "paper: FID / MM-Dist / Diversity |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const MotionRow& row : r.rows) {
+      md += "| " + row.name;
+      for (const char* c : kColumns) {
+        auto it = row.metrics.find(c);
+        md += " | " + (it == row.metrics.end() ? std::string("–") : fmt(it->second, reps));
+      }
+      std::string paper = "–";
+      for (const auto& p : kPaperRows)
+        if (row.name == p.row) paper = p.values;
+      md += " | " + paper + " |\n";
+    }
+    md += "\nReference rows: real test motions (FID between two random halves of them), the VQ-VAE's "
+          "reconstruction of their codes (the best a code sequence can do), and motions decoded from "
+          "uniformly random codes (what ignoring the text gives). R-Precision in pools of 32. The paper's "
+          "numbers are MotionGPT-13B on HumanML3D with the released evaluator: compare directions, not "
+          "values.\n\n";
+  }
+  md += "## Pose conditions (paper Table 5)\n\n"
+        "| task | condition reproduced | Recon text-only | Recon + condition | change | paper change | VQ floor | "
+        "gap closed | Vel text-only | Vel + condition | unparsed (cond / text) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const TaskConsistency& t : r.tasks) {
+    char change[32];
+    std::snprintf(change, sizeof change, "%+.0f%%", t.recon_text.mean > 0 ? 100.0 * (t.recon.mean / t.recon_text.mean - 1) : 0.0);
+    std::string paper = "–";
+    for (const auto& p : kPaperDrops)
+      if (t.task == p.task) paper = p.drop;
+    md += "| " + t.task + " | " + percent(t.reproduced, reps) + " | " + fmt(t.recon_text, reps) + " | " +
+          fmt(t.recon, reps) + " | " + change + " | " + paper + " | " + fmt(t.recon_vq, reps) + " | " +
+          percent(t.gap_closed, reps) + " | " + fmt(t.vel_text, reps) + " | " + fmt(t.vel, reps) + " | " +
+          std::to_string(t.parse_failures) + " / " + std::to_string(t.parse_failures_text) + " |\n";
+  }
+  md += "\nRecon / Vel: mean distance of the condition's frames to the generated ones in the normalized feature "
+        "space (init: the first 4 frames, last: the last 4, key: each key code's frames against the nearest "
+        "generated code window). Gap closed = (Recon text-only - Recon + condition) / (Recon text-only - VQ "
+        "floor). Condition reproduced: init answers start with the given codes, last answers end with them, key "
+        "answers contain them in order.\n";
+  if (!r.samples.empty()) {
+    md += "\n## Sample answers (first repeat)\n\n| task | caption | condition | answer | ground truth | reproduced |\n"
+          "|---|---|---|---|---|---|\n";
+    for (const SampleAnswer& s : r.samples)
+      md += "| " + s.task + " | " + s.caption + " | " + codes_text(s.condition) + " | " + codes_text(s.answer) + " | " +
+            codes_text(s.truth) + " | " + (s.reproduced ? "yes" : "no") + " |\n";
   }
   return md;
 }
@@ -85,26 +116,56 @@ std::string report_markdown(const EvaluateReport& r, const std::string& title) {
 void write_report(const std::string& dir, const EvaluateReport& r) {
   make_dirs(dir);
   Json j = Json::object();
+  j["format"] = "motiongpt.evaluate_report";
+  j["version"] = 2;
   j["items"] = r.items;
   j["repeats"] = r.repeats;
+  Json rows = Json::array();
+  for (const MotionRow& row : r.rows) {
+    Json o = Json::object();
+    o["name"] = row.name;
+    o["task"] = row.task;
+    Json m = Json::object();
+    for (const auto& [k, v] : row.metrics) m[k] = value_json(v);
+    o["metrics"] = m;
+    rows.push_back(o);
+  }
+  j["motion_metrics"] = rows;
   Json tasks = Json::array();
-  for (const auto& t : r.tasks) {
+  for (const TaskConsistency& t : r.tasks) {
     Json o = Json::object();
     o["task"] = t.task;
+    o["items"] = t.items;
     o["recon"] = value_json(t.recon);
     o["vel"] = value_json(t.vel);
     o["recon_text_only"] = value_json(t.recon_text);
     o["vel_text_only"] = value_json(t.vel_text);
     o["recon_vq_floor"] = value_json(t.recon_vq);
     o["vel_vq_floor"] = value_json(t.vel_vq);
+    o["condition_reproduced"] = value_json(t.reproduced);
+    o["gap_closed"] = value_json(t.gap_closed);
     o["parse_failures"] = t.parse_failures;
     o["parse_failures_text_only"] = t.parse_failures_text;
     tasks.push_back(o);
   }
   j["pose_consistency"] = tasks;
-  Json m = Json::object();
-  for (const auto& [k, v] : r.t2m_metrics) m[k] = value_json(v);
-  j["t2m_metrics"] = m;
+  Json samples = Json::array();
+  for (const SampleAnswer& s : r.samples) {
+    Json o = Json::object();
+    o["task"] = s.task;
+    o["caption"] = s.caption;
+    auto list = [](const std::vector<int64_t>& v) {
+      Json a = Json::array();
+      for (int64_t c : v) a.push_back(c);
+      return a;
+    };
+    o["condition"] = list(s.condition);
+    o["answer"] = list(s.answer);
+    o["ground_truth"] = list(s.truth);
+    o["reproduced"] = s.reproduced;
+    samples.push_back(o);
+  }
+  j["samples"] = samples;
   j["evaluator_note"] = r.evaluator_note;
   write_file_atomically(dir + "/report.json", j.dump(2) + "\n");
   write_file_atomically(dir + "/report.md", report_markdown(r, "MotionGPT evaluation"));

@@ -14,7 +14,7 @@
 #include "trainer/distributed/run_agreed.h"
 #include "trainer/finetune/finetune_setup.h"
 #include "trainer/finetune/micro_batch.h"
-#include "trainer/finetune/sampler.h"
+#include "trainer/training/step_sampler.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/llama/peft_adapter.h"
 #include "trainer/training/adamw.h"

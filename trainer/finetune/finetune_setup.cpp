@@ -4,7 +4,7 @@
 
 #include "core/error.h"
 #include "core/sha256.h"
-#include "trainer/finetune/sampler.h"
+#include "trainer/training/step_sampler.h"
 #include "trainer/llama/llama_model.h"
 
 namespace mg {

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/random.h"
 #include "dataprep/instruct/prompt_template.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "trainer/generate/answer_parser.h"
@@ -43,25 +44,50 @@ std::string prompt_text(const PromptSpec& p) {
 
 }  // namespace
 
-std::vector<SampleResult> run_generate(const GenerateJob& job, const std::vector<PromptSpec>& prompts,
-                                       bool write_files) {
-  validate(prompts, job.vqvae.nb_code);
-  const std::string tok_path = job.model.tokenizer.empty() ? job.model.dir + "/tokenizer.model" : job.model.tokenizer;
-  Tokenizer tokenizer(tok_path);
-  LoadedLlama lm = load_llama(job.model.dir, job.model, nullptr, job.device);
-  if (!job.adapter.empty()) load_peft_adapter(job.adapter, *lm.model);
-  lm.model->eval();
-  if (tokenizer.vocab_size() != lm.config.vocab_size)
-    throw bad_input("tokenizer has " + std::to_string(tokenizer.vocab_size()) + " pieces, the model " +
-                    std::to_string(lm.config.vocab_size)).file(tok_path);
+struct MotionGenerator::Impl {
+  const GenerateJob& job;
+  Tokenizer tokenizer;
+  std::shared_ptr<LlamaModel> model;
   std::unique_ptr<CodeGrammar> grammar;
-  if (job.opts.constrained)
-    grammar = std::make_unique<CodeGrammar>(tokenizer, job.vqvae.nb_code, job.opts.max_codes);
   TokenGenerationOptions gen;
-  gen.sampling = {job.opts.temperature, job.opts.top_k, job.opts.top_p};
-  gen.max_new_tokens = job.opts.max_new_tokens;
-  gen.eos_id = tokenizer.eos_id();
+  MotionDecoder decoder;
 
+  Impl(const GenerateJob& j, std::shared_ptr<LlamaModel> m)
+      : job(j), tokenizer(tokenizer_path(j)), model(std::move(m)),
+        decoder(j.vqvae_weights, j.vqvae, j.mean, j.std, j.device) {
+    if (!model) {
+      LoadedLlama lm = load_llama(job.model.dir, job.model, nullptr, job.device);
+      if (!job.adapter.empty()) load_peft_adapter(job.adapter, *lm.model);
+      model = lm.model;
+    }
+    if (tokenizer.vocab_size() != model->config().vocab_size)
+      throw bad_input("tokenizer has " + std::to_string(tokenizer.vocab_size()) + " pieces, the model " +
+                      std::to_string(model->config().vocab_size)).file(tokenizer_path(job));
+    if (job.opts.constrained)
+      grammar = std::make_unique<CodeGrammar>(tokenizer, job.vqvae.nb_code, job.opts.max_codes);
+    gen.sampling = {job.opts.temperature, job.opts.top_k, job.opts.top_p};
+    gen.max_new_tokens = job.opts.max_new_tokens;
+    gen.eos_id = tokenizer.eos_id();
+  }
+
+  static std::string tokenizer_path(const GenerateJob& j) {
+    return j.model.tokenizer.empty() ? j.model.dir + "/tokenizer.model" : j.model.tokenizer;
+  }
+};
+
+MotionGenerator::MotionGenerator(const GenerateJob& job) : impl_(std::make_unique<Impl>(job, nullptr)) {}
+MotionGenerator::MotionGenerator(const GenerateJob& job, std::shared_ptr<LlamaModel> model)
+    : impl_(std::make_unique<Impl>(job, std::move(model))) {}
+MotionGenerator::~MotionGenerator() = default;
+
+const MotionDecoder& MotionGenerator::decoder() const { return impl_->decoder; }
+
+std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec>& prompts) const {
+  const GenerateJob& job = impl_->job;
+  validate(prompts, job.vqvae.nb_code);
+  const bool was_training = impl_->model->is_training();
+  impl_->model->eval();
+  const Tokenizer& tokenizer = impl_->tokenizer;
   std::vector<SampleResult> results(prompts.size());
   const size_t batch = size_t(std::max<int64_t>(1, job.opts.batch_size));
   for (size_t begin = 0; begin < prompts.size(); begin += batch) {
@@ -72,9 +98,9 @@ std::vector<SampleResult> run_generate(const GenerateJob& job, const std::vector
       std::vector<int64_t> row = {tokenizer.bos_id()};
       for (int t : tokenizer.encode(prompt_text(prompts[i]))) row.push_back(t);
       ids.push_back(std::move(row));
-      seeds.push_back(job.seed * 1000003ull + i);
+      seeds.push_back(seed_for(job.seed, {prompts[i].seed_key}));
     }
-    auto out = generate_tokens(*lm.model, ids, seeds, gen, grammar.get());
+    auto out = generate_tokens(*impl_->model, ids, seeds, impl_->gen, impl_->grammar.get());
     for (size_t i = begin; i < end; ++i) {
       SampleResult& r = results[i];
       r.prompt = prompts[i];
@@ -89,15 +115,21 @@ std::vector<SampleResult> run_generate(const GenerateJob& job, const std::vector
                         : "no EOS within max_new_tokens" + (parsed.strict_ok ? "" : " (" + parsed.error + ")");
       r.codes = parsed.codes;
       if (int64_t(r.codes.size()) > job.opts.max_codes) r.codes.resize(size_t(job.opts.max_codes));
+      if (!r.codes.empty()) {
+        DecodedMotion m = impl_->decoder.decode(r.codes);
+        r.features = std::move(m.features);
+        r.joints = std::move(m.positions);
+      }
     }
   }
-  const MotionDecoder decoder(job.vqvae_weights, job.vqvae, job.mean, job.std, job.device);
+  impl_->model->train(was_training);
+  return results;
+}
+
+std::vector<SampleResult> run_generate(const GenerateJob& job, const std::vector<PromptSpec>& prompts,
+                                       bool write_files) {
+  std::vector<SampleResult> results = MotionGenerator(job).generate(prompts);
   for (SampleResult& r : results) {
-    if (!r.codes.empty()) {
-      DecodedMotion m = decoder.decode(r.codes);
-      r.features = std::move(m.features);
-      r.joints = std::move(m.positions);
-    }
     if (!r.strict_ok) spdlog::warn("{}: answer does not parse as codes ({})", r.prompt.name, r.error);
     if (write_files) r.dir = write_sample(job, r);
   }

@@ -5,6 +5,7 @@
 //   normalized), joints.npy (4L, J, 3) float32 metres, motion.bvh, motion.gif,
 //   strip.png, sample.json (prompt, answer text, parse status, condition frames).
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct PromptSpec {
   std::string text;                 // the motion description
   TaskKind task = TaskKind::T2M;
   std::vector<int64_t> condition;   // condition codes (empty for t2m)
+  // The prompt's sampling stream is seed_for(job seed, {seed_key}): its answer depends on
+  // what it is (an item, a repeat), never on its batch, position or rank.
+  uint64_t seed_key = 0;
 };
 
 struct GenerateJob {
@@ -49,9 +53,31 @@ struct SampleResult {
   std::string dir;                  // where its files are
 };
 
-// Validates every prompt first (condition codes < codebook size, non-empty text, unique
-// names; mg::Error BadInput otherwise), then generates in batches of opts.batch_size.
-// Writes each sample's files when write_files is set.
+class LlamaModel;
+class MotionDecoder;
+
+// The fine-tuned model ready to answer prompts: tokenizer, LLaMA + adapter, the code
+// grammar and the VQ-VAE decoder, loaded once.
+class MotionGenerator {
+ public:
+  // Loads job.model.dir with job.adapter; mg::Error (BadInput) naming the file on problems.
+  explicit MotionGenerator(const GenerateJob& job);
+  // Answers with `model` as it is (e.g. the model being fine-tuned); job.adapter unused.
+  MotionGenerator(const GenerateJob& job, std::shared_ptr<LlamaModel> model);
+  ~MotionGenerator();
+
+  // Validates every prompt first (condition codes < codebook size, non-empty text, unique
+  // names; mg::Error BadInput otherwise), then generates in batches of opts.batch_size
+  // and decodes the answers. Writes no files.
+  std::vector<SampleResult> generate(const std::vector<PromptSpec>& prompts) const;
+  const MotionDecoder& decoder() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// MotionGenerator(job).generate(prompts), then each sample's files when write_files.
 std::vector<SampleResult> run_generate(const GenerateJob& job, const std::vector<PromptSpec>& prompts,
                                        bool write_files = true);
 

@@ -8,7 +8,7 @@
 #include "dataprep/motion/features.h"
 #include "dataprep/motion/skeleton.h"
 #include "dataprep/npy/npy.h"
-#include "trainer/vqvae/motion_norm.h"
+#include "dataprep/motion/normalization.h"
 #include "trainer/vqvae/vqvae_weights.h"
 
 namespace mg {

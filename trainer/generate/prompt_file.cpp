@@ -39,6 +39,7 @@ std::vector<PromptSpec> read_prompt_file(const std::string& path, int64_t codebo
       p.name = j.contains("name") ? j.at("name").as_string("name")
                                   : "prompt" + std::to_string(out.size() + 1);
       if (!names.insert(p.name).second) throw bad_input("duplicate name '" + p.name + "'").field("name");
+      p.seed_key = uint64_t(out.size());
       out.push_back(std::move(p));
     } catch (Error& e) {
       // "prompts.jsonl: line 3: codes: ..." (1-based, as editors count; Error::row would

@@ -14,8 +14,8 @@ namespace {
 using torch::autograd::AutogradContext;
 using torch::autograd::variable_list;
 
-// Default rows per chunk: ~32 MB of float32 logits (262 rows of a 32k vocabulary). Fewer
-// rows make the two head GEMMs inefficient (64 rows: 141 vs 196 GFLOP/s on the test machine).
+// Default rows per chunk: 8 Mi logits, ~32 MB of float32 (256 rows of a 32k vocabulary):
+// fewer rows make the two head GEMMs inefficient (bench/README.md has the measurement).
 int64_t default_chunk_rows(int64_t vocab) { return std::max<int64_t>(16, (int64_t(8) << 20) / vocab); }
 
 struct HeadLoss : torch::autograd::Function<HeadLoss> {
@@ -60,6 +60,10 @@ torch::Tensor LlamaModel::token_loss(const torch::Tensor& hidden, const torch::T
     if (lo < 0 || hi >= config_.vocab_size)
       throw bad_input("token_loss: target id " + std::to_string(lo < 0 ? lo : hi) + " outside the vocabulary");
   }
+  if (head_.requires_grad())  // full-parameter training: the head learns too
+    return torch::nn::functional::cross_entropy(
+        lm_head(hidden), targets.to(hidden.device()),
+        torch::nn::functional::CrossEntropyFuncOptions().reduction(torch::kSum));
   const int64_t step = chunk_rows > 0 ? chunk_rows : default_chunk_rows(config_.vocab_size);
   return HeadLoss::apply(hidden, head_, targets.to(hidden.device()), step);
 }

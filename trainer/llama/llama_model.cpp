@@ -265,6 +265,29 @@ void LlamaModel::unmerge_lora() {
     for (auto& [name, p] : layer.proj) p->unmerge();
 }
 
+std::vector<std::pair<std::string, torch::Tensor>> LlamaModel::base_parameters() const {
+  std::vector<std::pair<std::string, torch::Tensor>> out;
+  out.emplace_back("model.embed_tokens.weight", embed_);
+  for (size_t l = 0; l < layers_.size(); ++l) {
+    const std::string p = "model.layers." + std::to_string(l) + ".";
+    out.emplace_back(p + "input_layernorm.weight", layers_[l].input_norm);
+    for (const auto& t : lora_target_names()) out.emplace_back(p + projection_path(t) + ".weight", layers_[l].proj.at(t)->weight_);
+    out.emplace_back(p + "post_attention_layernorm.weight", layers_[l].post_norm);
+  }
+  out.emplace_back("model.norm.weight", final_norm_);
+  if (!config_.tie_word_embeddings) out.emplace_back("lm_head.weight", head_);
+  return out;
+}
+
+void LlamaModel::set_base_trainable(bool on) {
+  for (auto& [name, t] : base_parameters()) {
+    if (on && t.scalar_type() != torch::kFloat32)
+      throw bad_input("full-parameter training needs float32 weights; " + name + " is " +
+                      std::string(c10::toString(t.scalar_type())));
+    torch::Tensor(t).set_requires_grad(on);
+  }
+}
+
 std::vector<std::pair<std::string, torch::Tensor>> LlamaModel::export_weights() const {
   std::vector<std::pair<std::string, torch::Tensor>> out;
   out.emplace_back("model.embed_tokens.weight", embed_);

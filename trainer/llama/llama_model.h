@@ -80,8 +80,9 @@ class LlamaModel : public torch::nn::Module {
   // Sum over rows of -log softmax(lm_head(hidden))[target]: hidden (N,H) compute dtype,
   // targets (N) int64 -> scalar float32 (float64 when computing in float64). Equal to
   // cross_entropy(lm_head(hidden), targets, sum) without materialising the (N,V) logits:
-  // chunked (chunk_rows rows at a time; 0 = ~8 MB of logits), with the hidden-state
-  // gradient formed in the forward (head_loss.cpp).
+  // chunked (chunk_rows rows at a time; 0 = 8 Mi logits, ~32 MB of float32), with the
+  // hidden-state gradient formed in the forward (head_loss.cpp). With a trainable base
+  // (set_base_trainable) the head needs its own gradient: plain cross-entropy then.
   torch::Tensor token_loss(const torch::Tensor& hidden, const torch::Tensor& targets, int64_t chunk_rows = 0);
 
   // Incremental decoding: appends tokens (B,t) at positions cache.lengths[b] + i and
@@ -109,6 +110,11 @@ class LlamaModel : public torch::nn::Module {
 
   // HF name -> effective weight (merged with LoRA when present), for save_merged.
   std::vector<std::pair<std::string, torch::Tensor>> export_weights() const;
+  // HF name -> the base tensors themselves (no LoRA), and making all of them trainable:
+  // full-parameter training of a small base (the demo's pretraining). Needs float32
+  // tensors the model owns (not a read-only mapping of a file): mg::Error otherwise.
+  std::vector<std::pair<std::string, torch::Tensor>> base_parameters() const;
+  void set_base_trainable(bool on);
   const LlamaConfig& config() const { return config_; }
   torch::Device device() const { return embed_.device(); }
   torch::ScalarType compute_dtype() const { return compute_; }
@@ -152,6 +158,9 @@ LoadedLlama load_llama(const std::string& hf_dir, const ModelOptions& m,
 // BF16 or F16. Deterministic in `seed`. Writes each file atomically.
 void write_random_llama(const std::string& dir, const LlamaConfig& c, uint64_t seed,
                         DType dtype, uint64_t shard_bytes = 0);
+
+// The weights write_random_llama(c, seed, F32) writes, in memory (HF names, float32).
+std::map<std::string, torch::Tensor> random_llama_weights(const LlamaConfig& c, uint64_t seed);
 
 // Torch <-> safetensors dtype codes (F32, BF16, F16, F64, I64, I32); mg::Error otherwise.
 torch::ScalarType torch_dtype_of(DType t);

@@ -64,6 +64,14 @@ std::string shard_name(size_t k, size_t n) {
 
 }  // namespace
 
+std::map<std::string, torch::Tensor> random_llama_weights(const LlamaConfig& c, uint64_t seed) {
+  validate_llama_config(c, "random_llama_weights");
+  const std::vector<PlannedTensor> plan = plan_tensors(c);
+  std::map<std::string, torch::Tensor> out;
+  for (size_t i = 0; i < plan.size(); ++i) out[plan[i].name] = draw(plan[i], seed, i, torch::kFloat32);
+  return out;
+}
+
 void write_random_llama(const std::string& dir, const LlamaConfig& config, uint64_t seed, DType dtype,
                         uint64_t shard_bytes) {
   LlamaConfig c = config;

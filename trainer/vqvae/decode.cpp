@@ -5,7 +5,7 @@
 #include "core/error.h"
 #include "dataprep/motion/recovery.h"
 #include "trainer/runtime/device.h"
-#include "trainer/vqvae/motion_norm.h"
+#include "dataprep/motion/normalization.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/vqvae/vqvae_weights.h"
 

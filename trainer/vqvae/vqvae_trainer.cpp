@@ -23,10 +23,10 @@
 #include "trainer/training/resume.h"
 #include "trainer/training/stop_signal.h"
 #include "trainer/training/trainer_state.h"
-#include "trainer/vqvae/motion_norm.h"
+#include "dataprep/motion/normalization.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/vqvae/vqvae_weights.h"
-#include "trainer/vqvae/window_sampler.h"
+#include "trainer/training/window_sampler.h"
 
 namespace mg {
 namespace fs = std::filesystem;

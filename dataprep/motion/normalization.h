@@ -1,5 +1,5 @@
 #pragma once
-// Feature normalization for the VQ-VAE (MOTION_FEATURES.md section 8): z = (x - mean)/std
+// Feature normalization (docs/motion-representation.md#statistics): z = (x - mean)/std
 // and x = z*std + mean, computed in double and stored as float32 as upstream does.
 #include <cstdint>
 #include <string>

@@ -1,4 +1,4 @@
-#include "trainer/evaluate/metrics.h"
+#include "trainer/evaluator/metrics.h"
 
 #include <cmath>
 #include <numeric>

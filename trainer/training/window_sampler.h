@@ -1,14 +1,15 @@
 #pragma once
-// Training windows for the VQ-VAE as a pure function of (seed, step): the data position
-// needs no state beyond the step number, so a resumed run draws exactly the windows an
-// uninterrupted one would.
+// Fixed-length training windows of motion clips (the VQ-VAE, the evaluator's movement
+// autoencoder) as a pure function of (seed, step): the data position needs no state
+// beyond the step number, so a resumed run draws exactly the windows an uninterrupted
+// one would.
 //
 // Sample g = (step-1)*batch + i of the run takes clip perm_e[g mod n] with
 // e = g div n and perm_e = epoch_permutation(n, seed, e) of the n eligible clips
 // (uniform over motions, shuffled per epoch: docs/method.md#vq-vae-training); its window
-// offset is uniform in [0, rows - window] from a stream keyed by (seed, step). Unlike the reference's
-// drop_last, an epoch's remainder continues into the next epoch, so a step always has a
-// full batch even when there are fewer clips than the batch size (tiny datasets).
+// offset is uniform in [0, rows - window] from a stream keyed by (seed, step). Unlike
+// the reference's drop_last, an epoch's remainder continues into the next epoch, so a
+// step always has a full batch even when there are fewer clips than the batch size.
 #include <cstdint>
 #include <vector>
 

@@ -1,5 +1,6 @@
 #pragma once
-// Which examples each rank trains on at each optimizer step (DESIGN.md section 4).
+// Which examples each rank trains on at each optimizer step, for every data-parallel
+// recipe (finetune, evaluator-train; docs/architecture.md#distributed-training).
 // One global permutation of the train split per epoch, drawn from (seed, epoch). The
 // examples are consumed as one endless stream: step s takes stream positions
 // [s * global_batch, (s + 1) * global_batch), position p being example
@@ -16,6 +17,7 @@
 // step's set of examples, and so the summed gradient, does not change.
 #include <cstdint>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "core/random.h"
@@ -29,12 +31,13 @@ struct SamplerOptions {
   int world_size = 1;
   int rank = 0;
   bool group_by_length = false;
+  std::string section = "finetune";  // the config section errors name
 };
 
 class EpochSampler {
  public:
   // `lengths` (one per example of the split, tokens) is only read with group_by_length.
-  // Throws mg::Error (BadInput, field finetune.global_batch) when global_batch is not a
+  // Throws mg::Error (BadInput, field <section>.global_batch) when global_batch is not a
   // multiple of micro_batch x world_size, or when the split is empty.
   EpochSampler(std::vector<int64_t> lengths, SamplerOptions options);
 
@@ -57,7 +60,8 @@ class EpochSampler {
 };
 
 // The accumulation steps for a configuration, or a mg::Error (BadInput) naming
-// finetune.global_batch with a hint listing valid values. Used to check before compute.
-int accumulation_steps_for(int global_batch, int micro_batch, int world_size);
+// <section>.global_batch with a hint listing valid values. Used to check before compute.
+int accumulation_steps_for(int global_batch, int micro_batch, int world_size,
+                           const std::string& section = "finetune");
 
 }  // namespace mg

@@ -1,4 +1,4 @@
-#include "trainer/vqvae/window_sampler.h"
+#include "trainer/training/window_sampler.h"
 
 #include "core/error.h"
 #include "core/random.h"

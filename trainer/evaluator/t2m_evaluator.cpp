@@ -1,10 +1,11 @@
-#include "trainer/evaluate/t2m_evaluator.h"
+#include "trainer/evaluator/t2m_evaluator.h"
 
 #include <map>
 #include <set>
 
 #include "checkpoints/safetensors/safetensors.h"
 #include "core/error.h"
+#include "trainer/training/tensor_file.h"
 
 namespace mg {
 namespace nn = torch::nn;
@@ -73,16 +74,58 @@ torch::Tensor MotionEncoderImpl::forward(const torch::Tensor& movements, const t
   return bigru_co_forward(gru, hidden, output_net, input_emb->forward(movements), lengths);
 }
 
-T2mEvaluator::T2mEvaluator(int64_t feature_dim)
-    : movement_(feature_dim - 4), motion_(), text_() {
-  movement_->eval();
-  motion_->eval();
-  text_->eval();
+EvaluatorDims EvaluatorDims::of_file(const std::string& path) {
+  auto file = SafetensorsFile::open(path);
+  auto dim = [&](const std::string& name, size_t rank, size_t axis) {
+    const TensorView* v = file->find(name);
+    if (!v || v->shape.size() != rank)
+      throw bad_input("missing or malformed tensor (it fixes the evaluator's sizes)").file(path).field(name);
+    return v->shape[axis];
+  };
+  EvaluatorDims d;
+  d.movement_hidden = dim("movement_encoder.main.0.weight", 3, 0);
+  d.movement_latent = dim("movement_encoder.out_net.weight", 2, 0);
+  d.motion_hidden = dim("motion_encoder.input_emb.weight", 2, 0);
+  d.embedding = dim("motion_encoder.output_net.3.weight", 2, 0);
+  d.word_dim = dim("text_encoder.pos_emb.weight", 2, 0);
+  d.pos_dim = dim("text_encoder.pos_emb.weight", 2, 1);
+  d.text_hidden = dim("text_encoder.input_emb.weight", 2, 0);
+  return d;
 }
 
-std::vector<std::pair<std::string, torch::Tensor>> T2mEvaluator::named_tensors() {
+T2mEvaluator::T2mEvaluator(int64_t feature_dim, EvaluatorDims dims)
+    : feature_dim_(feature_dim), dims_(dims),
+      movement_(feature_dim - 4, dims.movement_hidden, dims.movement_latent),
+      motion_(dims.movement_latent, dims.motion_hidden, dims.embedding),
+      text_(dims.word_dim, dims.pos_dim, dims.text_hidden, dims.embedding) {
+  train(false);
+}
+
+T2mEvaluator T2mEvaluator::from_file(const std::string& path, int64_t feature_dim) {
+  T2mEvaluator ev(feature_dim, EvaluatorDims::of_file(path));
+  ev.load(path);
+  return ev;
+}
+
+void T2mEvaluator::train(bool on) {
+  movement_->train(on);
+  motion_->train(on);
+  text_->train(on);
+}
+
+void T2mEvaluator::to(const torch::Device& device) {
+  movement_->to(device);
+  motion_->to(device);
+  text_->to(device);
+}
+
+void T2mEvaluator::save(const std::string& path, const std::map<std::string, std::string>& metadata) const {
+  save_tensors(path, named_tensors(), metadata);
+}
+
+std::vector<std::pair<std::string, torch::Tensor>> T2mEvaluator::named_tensors() const {
   std::vector<std::pair<std::string, torch::Tensor>> out;
-  auto add = [&](const std::string& prefix, nn::Module& m) {
+  auto add = [&](const std::string& prefix, const nn::Module& m) {
     for (const auto& p : m.named_parameters()) out.emplace_back(prefix + p.key(), p.value());
   };
   add("movement_encoder.", *movement_);
@@ -122,14 +165,22 @@ void T2mEvaluator::load(const std::string& path) {
 torch::Tensor T2mEvaluator::embed_motions(const torch::Tensor& motions, const torch::Tensor& lengths) {
   torch::NoGradGuard no_grad;
   auto x = motions.narrow(2, 0, motions.size(2) - 4);  // contacts are not used
-  auto movements = movement_->forward(x);
-  auto m_lens = torch::div(lengths.to(torch::kLong), 4, "floor").clamp_min(1);
-  return motion_->forward(movements, m_lens);
+  return motion_embedding(movement_->forward(x), lengths);
 }
 
 torch::Tensor T2mEvaluator::embed_texts(const torch::Tensor& words, const torch::Tensor& pos,
                                         const torch::Tensor& lengths) {
   torch::NoGradGuard no_grad;
+  return text_embedding(words, pos, lengths);
+}
+
+torch::Tensor T2mEvaluator::motion_embedding(const torch::Tensor& movements, const torch::Tensor& lengths) {
+  auto m_lens = torch::div(lengths.to(torch::kLong), 4, "floor").clamp_min(1);
+  return motion_->forward(movements, m_lens);
+}
+
+torch::Tensor T2mEvaluator::text_embedding(const torch::Tensor& words, const torch::Tensor& pos,
+                                           const torch::Tensor& lengths) {
   return text_->forward(words, pos, lengths);
 }
 

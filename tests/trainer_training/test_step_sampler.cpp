@@ -7,7 +7,7 @@
 #include <set>
 
 #include "core/error.h"
-#include "trainer/finetune/sampler.h"
+#include "trainer/training/step_sampler.h"
 
 namespace mg {
 namespace {

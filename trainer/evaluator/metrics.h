@@ -1,5 +1,5 @@
 #pragma once
-// The paper's text-to-motion metrics (MOTIONGPT_REFERENCE.md section 7.3), computed in
+// The paper's text-to-motion metrics (docs/method.md#metrics), computed in
 // float64. Embeddings: N items x D dims. Random choices take explicit index lists so
 // an oracle can reproduce them; the *_sampled helpers draw those lists from a seed.
 #include <torch/torch.h>

@@ -1,4 +1,4 @@
-#include "trainer/finetune/sampler.h"
+#include "trainer/training/step_sampler.h"
 
 #include <algorithm>
 #include <numeric>
@@ -9,7 +9,7 @@
 
 namespace mg {
 
-int accumulation_steps_for(int global_batch, int micro_batch, int world_size) {
+int accumulation_steps_for(int global_batch, int micro_batch, int world_size, const std::string& section) {
   const int64_t per_pass = int64_t(micro_batch) * world_size;
   if (global_batch % per_pass == 0) return int(global_batch / per_pass);
   int64_t below = (global_batch / per_pass) * per_pass, above = below + per_pass;
@@ -18,14 +18,14 @@ int accumulation_steps_for(int global_batch, int micro_batch, int world_size) {
   throw bad_input("global batch " + std::to_string(global_batch) +
                   " is not a multiple of micro_batch x ranks = " + std::to_string(micro_batch) +
                   " x " + std::to_string(world_size) + " = " + std::to_string(per_pass))
-      .field("finetune.global_batch")
-      .hint("use " + near + ", or change finetune.micro_batch or the number of ranks");
+      .field(section + ".global_batch")
+      .hint("use " + near + ", or change " + section + ".micro_batch or the number of ranks");
 }
 
 EpochSampler::EpochSampler(std::vector<int64_t> lengths, SamplerOptions options)
     : lengths_(std::move(lengths)), o_(options) {
-  accumulation_ = accumulation_steps_for(o_.global_batch, o_.micro_batch, o_.world_size);
-  if (lengths_.empty()) throw bad_input("the training split has no examples").field("finetune.train_split");
+  accumulation_ = accumulation_steps_for(o_.global_batch, o_.micro_batch, o_.world_size, o_.section);
+  if (lengths_.empty()) throw bad_input("the training split has no examples").field(o_.section);
   if (o_.rank < 0 || o_.rank >= o_.world_size) throw internal_error("sampler rank out of range");
 }
 

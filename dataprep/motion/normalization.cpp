@@ -1,4 +1,4 @@
-#include "trainer/vqvae/motion_norm.h"
+#include "dataprep/motion/normalization.h"
 
 #include <cmath>
 

@@ -1,5 +1,6 @@
-#include "trainer/evaluate/text_features.h"
+#include "trainer/evaluator/text_features.h"
 
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -62,35 +63,84 @@ WordVectors::WordVectors(const std::string& vectors, const std::string& words) {
   if (!index_.count("unk")) throw bad_input("word list lacks 'unk'").file(words);
 }
 
+WordVectors::WordVectors(std::vector<std::string> words, std::vector<float> data, int dim)
+    : dim_(dim), data_(std::move(data)) {
+  for (size_t i = 0; i < words.size(); ++i) index_.emplace(words[i], int64_t(i));
+  if (index_.size() != words.size() || data_.size() != words.size() * size_t(dim) || !index_.count("unk"))
+    throw internal_error("word vectors: duplicate words, a size mismatch or no 'unk'");
+}
+
 const float* WordVectors::find(const std::string& word) const {
   auto it = index_.find(word);
   return it == index_.end() ? nullptr : data_.data() + it->second * dim_;
 }
 
-EncodedText encode_caption_tokens(const std::string& tokens, const WordVectors& wv, int max_words) {
-  std::vector<std::pair<std::string, std::string>> items;
-  std::istringstream ss(tokens);
-  for (std::string t; ss >> t;) {
-    auto slash = t.rfind('/');
-    if (slash == std::string::npos || slash == 0)
-      throw bad_input("caption token '" + t + "' is not word/POS").field("captions/tokens");
-    items.emplace_back(t.substr(0, slash), t.substr(slash + 1));
+std::vector<std::string> WordVectors::words() const {
+  std::vector<std::string> out(index_.size());
+  for (const auto& [w, i] : index_) out[size_t(i)] = w;
+  return out;
+}
+
+const float* WordVectors::find_row(int64_t row) const { return data_.data() + row * dim_; }
+
+int64_t WordVectors::index_of(const std::string& word) const {
+  auto it = index_.find(word);
+  return it == index_.end() ? -1 : it->second;
+}
+
+std::vector<TaggedWord> caption_words(const std::string& text, const std::string& tokens) {
+  std::vector<TaggedWord> out;
+  if (!tokens.empty()) {
+    std::istringstream ss(tokens);
+    for (std::string t; ss >> t;) {
+      auto slash = t.rfind('/');
+      if (slash == std::string::npos || slash == 0)
+        throw bad_input("caption token '" + t + "' is not word/POS").field("captions/tokens");
+      out.push_back({t.substr(0, slash), t.substr(slash + 1)});
+    }
+    return out;
   }
-  if (int(items.size()) > max_words) items.resize(size_t(max_words));
-  items.insert(items.begin(), {"sos", "OTHER"});
+  std::string word;
+  for (size_t i = 0; i <= text.size(); ++i) {
+    const unsigned char ch = i < text.size() ? static_cast<unsigned char>(text[i]) : ' ';
+    if (std::isalnum(ch) || ch >= 0x80) {
+      word += char(ch < 0x80 ? std::tolower(ch) : ch);
+    } else if (!word.empty()) {
+      out.push_back({word, "OTHER"});
+      word.clear();
+    }
+  }
+  return out;
+}
+
+EncodedIds encode_caption_ids(const std::vector<TaggedWord>& words, const WordVectors& wv, int max_words) {
+  std::vector<TaggedWord> items = {{"sos", "OTHER"}};
+  for (size_t i = 0; i < words.size() && int(i) < max_words; ++i) items.push_back(words[i]);
   items.push_back({"eos", "OTHER"});
-  EncodedText e;
+  EncodedIds e;
   e.length = int64_t(items.size());
   while (int(items.size()) < max_words + 2) items.push_back({"unk", "OTHER"});
-  const int d = wv.dim(), classes = int(evaluator_pos_classes().size());
-  e.words.assign(items.size() * size_t(d), 0.f);
+  const int classes = int(evaluator_pos_classes().size());
   e.pos.assign(items.size() * size_t(classes), 0.f);
+  const int64_t unk = wv.index_of("unk");
   for (size_t i = 0; i < items.size(); ++i) {
-    const float* v = wv.find(items[i].first);
-    const int cls = v ? pos_class(items[i].first, items[i].second) : classes - 1;
-    if (!v) v = wv.find("unk");
+    const int64_t id = wv.index_of(items[i].word);
+    e.ids.push_back(id < 0 ? unk : id);
+    e.pos[i * size_t(classes) + size_t(id < 0 ? classes - 1 : pos_class(items[i].word, items[i].pos))] = 1.f;
+  }
+  return e;
+}
+
+EncodedText encode_caption(const std::vector<TaggedWord>& words, const WordVectors& wv, int max_words) {
+  EncodedIds ids = encode_caption_ids(words, wv, max_words);
+  EncodedText e;
+  e.length = ids.length;
+  e.pos = std::move(ids.pos);
+  const int d = wv.dim();
+  e.words.resize(ids.ids.size() * size_t(d));
+  for (size_t i = 0; i < ids.ids.size(); ++i) {
+    const float* v = wv.find_row(ids.ids[i]);
     std::copy(v, v + d, e.words.begin() + long(i * size_t(d)));
-    e.pos[i * size_t(classes) + size_t(cls)] = 1.f;
   }
   return e;
 }

@@ -1,0 +1,64 @@
+#include "pipeline/stages/mpi_launch.h"
+
+#include <spawn.h>
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+extern char** environ;
+
+namespace mg {
+
+namespace {
+
+pid_t g_child = 0;
+void forward_signal(int sig) {
+  if (g_child > 0) ::kill(g_child, sig);
+}
+
+// Runs `argv` and waits for it, passing SIGTERM/SIGINT on; returns its exit code.
+int spawn_and_wait(const std::vector<std::string>& argv, const std::string& field) {
+  std::vector<char*> cargv;
+  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+  cargv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, cargv[0], nullptr, nullptr, cargv.data(), environ) != 0)
+    throw bad_input("cannot start '" + argv[0] + "'").field(field)
+        .hint("install OpenMPI or set " + field + " to the launcher's path");
+  g_child = pid;
+  std::signal(SIGTERM, forward_signal);
+  std::signal(SIGINT, forward_signal);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGINT, SIG_DFL);
+  g_child = 0;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+}  // namespace
+
+int launch_under_mpirun(const Config& c, const std::string& stage, int ranks, const std::string& mpirun,
+                        const std::string& field, const std::string& run_dir,
+                        const std::vector<std::string>& extra_args) {
+  make_dirs(run_dir);
+  const std::string config_file = run_dir + "/config.yaml";
+  write_file_atomically(config_file, dump_config(c));
+  std::vector<std::string> argv = {mpirun, "--allow-run-as-root", "--oversubscribe", "-np", std::to_string(ranks),
+                                   std::filesystem::read_symlink("/proc/self/exe").string(), stage, "--config",
+                                   config_file};
+  argv.insert(argv.end(), extra_args.begin(), extra_args.end());
+  spdlog::info("{}: launching {} ranks: {} -np {} ... --config {}", stage, ranks, mpirun, ranks, config_file);
+  return spawn_and_wait(argv, field);
+}
+
+}  // namespace mg

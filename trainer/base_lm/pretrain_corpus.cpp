@@ -1,0 +1,57 @@
+#include "trainer/base_lm/pretrain_corpus.h"
+
+#include "core/error.h"
+#include "core/random.h"
+
+namespace mg {
+
+namespace {
+constexpr uint64_t kDocumentStream = 41;
+}
+
+PretrainCorpus::PretrainCorpus(const MotionsFile& m, const CodesFile& c, const std::string& source, uint64_t seed)
+    : seed_(seed) {
+  std::vector<char> train(size_t(m.clips()), 0);
+  for (int32_t i : m.splits.at("train")) train[size_t(i)] = 1;
+  for (size_t k = 0; k < m.caption_text.size(); ++k)
+    if (train[size_t(m.caption_motion[k])]) captions_.push_back(m.caption_text[k]);
+  auto it = c.splits.find("train");
+  if (it != c.splits.end())
+    for (int32_t s : it->second) {
+      std::string list;
+      for (int64_t k = c.offsets[size_t(s)]; k < c.offsets[size_t(s) + 1]; ++k)
+        list += (list.empty() ? "" : ",") + std::to_string(c.codes[size_t(k)]);
+      if (!list.empty()) code_lists_.push_back(std::move(list));
+    }
+  if (captions_.empty() || code_lists_.empty())
+    throw bad_input("the train split has no captions or no code lists to pretrain on").file(source)
+        .field("base_lm.pretrain_steps");
+}
+
+std::string PretrainCorpus::document(int64_t index) const {
+  SplitMix64 rng(seed_, {kDocumentStream, uint64_t(index)});
+  switch (rng.below(3)) {
+    case 0: {
+      std::string doc;
+      for (int64_t n = rng.between(3, 6); n > 0; --n)
+        doc += (doc.empty() ? "" : " ") + captions_[rng.below(captions_.size())];
+      return doc;
+    }
+    case 1:
+      return code_lists_[rng.below(code_lists_.size())];
+    default: {
+      const std::string& list = code_lists_[rng.below(code_lists_.size())];
+      return list + "\n" + list;
+    }
+  }
+}
+
+std::vector<int32_t> PretrainCorpus::tokens(const Tokenizer& tokenizer, int64_t index, int max_len) const {
+  std::vector<int32_t> t = {int32_t(tokenizer.bos_id())};
+  for (int id : tokenizer.encode(document(index))) t.push_back(id);
+  t.push_back(int32_t(tokenizer.eos_id()));
+  if (int(t.size()) > max_len) t.resize(size_t(max_len));
+  return t;
+}
+
+}  // namespace mg

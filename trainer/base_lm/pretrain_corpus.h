@@ -1,0 +1,34 @@
+#pragma once
+// The demo base's pretraining text, from the train split only: documents of three kinds,
+// each a pure function of (seed, document index):
+//   captions  3 to 6 captions of random train motions, one after the other
+//   codes     the code list of a random train sequence, "12,40,301,..."
+//   repeat    a code list, a line break, and the same list again (text that repeats
+//             itself, which is where language models learn to copy from the context)
+// Never a caption beside its codes, never the instruction template: what links text to
+// motion is left for LoRA fine-tuning to learn.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dataprep/h5/codes_file.h"
+#include "dataprep/h5/motions_file.h"
+#include "dataprep/tokenizer/tokenizer.h"
+
+namespace mg {
+
+class PretrainCorpus {
+ public:
+  // mg::Error (BadInput) naming the file when the train split has no caption or code list.
+  PretrainCorpus(const MotionsFile& motions, const CodesFile& codes, const std::string& source, uint64_t seed);
+  // Document `index` as text.
+  std::string document(int64_t index) const;
+  // [BOS] + tokens + [EOS], cut to max_len tokens.
+  std::vector<int32_t> tokens(const Tokenizer& tokenizer, int64_t index, int max_len) const;
+
+ private:
+  std::vector<std::string> captions_, code_lists_;
+  uint64_t seed_;
+};
+
+}  // namespace mg

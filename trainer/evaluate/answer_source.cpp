@@ -1,0 +1,13 @@
+#include "trainer/evaluate/answer_source.h"
+
+namespace mg {
+
+std::vector<Answer> GeneratorAnswers::answer(const std::vector<EvalPrompt>& prompts) {
+  std::vector<PromptSpec> specs;
+  for (const auto& p : prompts) specs.push_back(p.prompt);
+  std::vector<Answer> out;
+  for (SampleResult& r : generator_.generate(specs)) out.push_back({std::move(r.codes), r.strict_ok});
+  return out;
+}
+
+}  // namespace mg

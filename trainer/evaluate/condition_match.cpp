@@ -1,0 +1,41 @@
+#include "trainer/evaluate/condition_match.h"
+
+#include <algorithm>
+
+namespace mg {
+
+namespace {
+bool starts_with(const std::vector<int64_t>& a, const int64_t* c, size_t n) {
+  return a.size() >= n && std::equal(c, c + n, a.begin());
+}
+bool ends_with(const std::vector<int64_t>& a, const int64_t* c, size_t n) {
+  return a.size() >= n && std::equal(c, c + n, a.end() - long(n));
+}
+}  // namespace
+
+bool reproduces_condition(TaskKind task, const std::vector<int64_t>& answer, const std::vector<int64_t>& condition,
+                          int init_codes, int last_codes) {
+  switch (task) {
+    case TaskKind::T2M:
+      return true;
+    case TaskKind::Init:
+      return starts_with(answer, condition.data(), condition.size());
+    case TaskKind::Last:
+      return ends_with(answer, condition.data(), condition.size());
+    case TaskKind::Key: {
+      size_t k = 0;
+      for (size_t i = 0; i < answer.size() && k < condition.size(); ++i)
+        if (answer[i] == condition[k]) ++k;
+      return k == condition.size();
+    }
+    case TaskKind::Inbetween: {
+      const size_t first = std::min(condition.size(), size_t(init_codes));
+      const size_t last = std::min(condition.size() - first, size_t(last_codes));
+      return starts_with(answer, condition.data(), first) &&
+             ends_with(answer, condition.data() + condition.size() - last, last);
+    }
+  }
+  return false;
+}
+
+}  // namespace mg
