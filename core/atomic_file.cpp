@@ -57,6 +57,9 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 }
 
 std::string read_file(const std::string& path) {
+  std::error_code ec;
+  // An ifstream opens a directory and reads it as empty: say what it is instead.
+  if (fs::is_directory(path, ec)) throw bad_input("is a directory, expected a file").file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw bad_input("cannot open file").file(path);
   std::ostringstream ss;

@@ -21,7 +21,8 @@ void write_file_atomically(const std::string& path, const std::string& content);
 // fsync a file or a directory by path; throws mg::Error on failure.
 void fsync_path(const std::string& path);
 
-// Reads a whole file; throws mg::Error (BadInput) naming it when missing/unreadable.
+// Reads a whole file; throws mg::Error (BadInput) naming it when missing, unreadable or
+// a directory.
 std::string read_file(const std::string& path);
 
 // Creates a directory and its parents (like mkdir -p); throws on failure.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/utf8.h"
+
 namespace mg::config {
 
 Binder Binder::loader(const YAML::Node& node, std::string path) {
@@ -77,6 +79,8 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
     throw bad_input("--set expects key.path=value, got '" + assignment + "'");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  if (invalid_utf8_offset(assignment) != std::string::npos)
+    throw bad_input("--set " + path + ": the value is not UTF-8");
   YAML::Node value;
   try {
     value = YAML::Load(text);

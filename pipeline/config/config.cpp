@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.h"
 #include "pipeline/config/bindings.h"
+#include "pipeline/config/config_yaml.h"
 
 namespace mg {
 
@@ -14,13 +15,7 @@ std::string Config::in_work_dir(const std::string& path) const {
 
 Config parse_config(const std::string& yaml_text, const std::string& source,
                     const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw bad_input("invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg)
-        .file(source);
-  }
+  YAML::Node root = config::parse_config_yaml(yaml_text, source);
   for (const auto& o : overrides) config::apply_override(root, o);
   Config c;
   try {

@@ -69,9 +69,10 @@ TEST(Config, SetOverrides) {
   EXPECT_EQ(c.run.seed, 9);
   EXPECT_EQ(c.data.synthetic.seed, 11);
   EXPECT_EQ(c.data.source, "kit");
-  EXPECT_NE(error_of("", {"run.sed=1"}).find("did you mean 'run.seed'"), std::string::npos);
-  EXPECT_NE(error_of("", {"noequals"}).find("--set"), std::string::npos);
-  EXPECT_NE(error_of("", {"run.seed.x=1"}).find("run.seed"), std::string::npos);
+  const std::string base = "run:\n  name: x\n";
+  EXPECT_NE(error_of(base, {"run.sed=1"}).find("did you mean 'run.seed'"), std::string::npos);
+  EXPECT_NE(error_of(base, {"noequals"}).find("--set"), std::string::npos);
+  EXPECT_NE(error_of(base, {"run.seed.x=1"}).find("run.seed"), std::string::npos);
 }
 
 TEST(Config, DumpRoundTrips) {
