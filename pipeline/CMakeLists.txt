@@ -26,7 +26,10 @@ target_link_libraries(mg_pipeline PUBLIC yaml-cpp spdlog::spdlog mg_core mg_data
 # `motiongpt` is a small launcher (cli/launcher.cpp) that sets the OpenMP environment and
 # then dlopens the program proper, libmotiongpt_cli.so, from its own folder.
 add_library(motiongpt_cli SHARED ${CMAKE_CURRENT_SOURCE_DIR}/cli/entry.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cpp
-            ${CMAKE_CURRENT_SOURCE_DIR}/cli/blas_check.cpp)
+            ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_args.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/blas_check.cpp)
+# Every symbol resolved at link time: a missing source is a build error, not a failure
+# of the launcher's dlopen at run time.
+target_link_options(motiongpt_cli PRIVATE -Wl,--no-undefined)
 target_link_libraries(motiongpt_cli PRIVATE mg_pipeline mg_trainer_runtime mg_warnings ${CMAKE_DL_LIBS})
 set_target_properties(motiongpt_cli PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -34,3 +37,4 @@ add_executable(motiongpt ${CMAKE_CURRENT_SOURCE_DIR}/cli/launcher.cpp)
 target_link_libraries(motiongpt PRIVATE mg_omp_defaults mg_warnings ${CMAKE_DL_LIBS})
 set_target_properties(motiongpt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(motiongpt motiongpt_cli)
+

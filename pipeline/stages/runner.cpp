@@ -83,7 +83,7 @@ int run_pipeline(const Config& config, const PipelineRange& range) {
     }
     spdlog::info("[{}/{}] {}: running", i + 1, stages.size(), s.name);
     auto t0 = std::chrono::steady_clock::now();
-    int rc = s.run(config, StageArgs({}, s.flags));
+    int rc = run_stage_logged(s, config, StageArgs(s.pipeline_flags, s.flags));
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (rc != 0) {
       spdlog::error("{} failed with exit code {} after {:.1f} s", s.name, rc, secs);

@@ -31,13 +31,10 @@ class StageArgs {
   std::string get(const std::string& name) const;
   // Integer value; throws mg::Error (exit 2) naming the flag when it is not an integer.
   int64_t get_int(const std::string& name) const;
-  const std::vector<std::string>& positional() const { return positional_; }
-  void set_positional(std::vector<std::string> p) { positional_ = std::move(p); }
 
  private:
   std::map<std::string, std::string> values_;
   std::vector<StageFlag> flags_;
-  std::vector<std::string> positional_;
 };
 
 struct Stage {
@@ -46,8 +43,11 @@ struct Stage {
   std::string usage;                   // extra help text for `motiongpt NAME --help`
   bool in_pipeline = false;            // part of `pipeline run`, in registry order
   bool needs_config = true;            // false for commands that take only flags
+  bool log_file = true;                // appends its log to <work_dir>/logs/<name>.log
   std::vector<std::string> sections;   // config sections that affect the outputs
   std::vector<StageFlag> flags;
+  // The flags `pipeline run` gives the stage (generate: --from-split).
+  std::map<std::string, std::string> pipeline_flags;
   // Files (or folders) the stage reads / writes, resolved from the config.
   std::function<std::vector<std::string>(const Config&)> inputs;
   std::function<std::vector<std::string>(const Config&)> outputs;
@@ -55,6 +55,10 @@ struct Stage {
   // bad input. `args` holds the parsed flags.
   std::function<int(const Config&, const StageArgs&)> run;
 };
+
+// Runs `stage` with its log also appended to <work_dir>/logs/<stage>.log (when it has
+// a config and Stage::log_file is set); the log file in use before is restored after.
+int run_stage_logged(const Stage& stage, const Config& config, const StageArgs& args);
 
 // Every stage and command, pipeline stages first in pipeline order.
 const std::vector<Stage>& all_stages();

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.h"
-#include "tests/common/test_env.h"
+#include "tests/pipeline_cli/cli_test_util.h"
 
 namespace mg {
 namespace {
@@ -60,7 +60,8 @@ TEST(Cli, ConfigShowAppliesSet) {
 }
 
 TEST(Cli, PipelineUnknownStage) {
-  auto r = cli("pipeline run --to nosuchstage");
+  test::TempDir dir;  // the demo config's work_dir is relative: keep it out of the build tree
+  auto r = test::motiongpt_in(dir.path(), "pipeline run --to nosuchstage");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("nosuchstage"), std::string::npos) << r.output;
 }

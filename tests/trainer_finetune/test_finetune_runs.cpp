@@ -196,6 +196,11 @@ TEST_F(FinetuneRuns, LaunchesItselfUnderMpirunWhenRanksIsSet) {
   EXPECT_NE(r.output.find("2 ranks x 2 micro-batches"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(dir("self_launch") + "/adapter/adapter_model.safetensors"));
   EXPECT_EQ(test::last_metrics_step(dir("self_launch") + "/metrics.csv"), 2);
+  // The launching process and rank 0 write the stage's log file; rank 1 only stderr.
+  const std::string log = read_file(tmp_->path() + "/logs/finetune.log");
+  EXPECT_NE(log.find("launching 2 ranks"), std::string::npos) << log;
+  EXPECT_NE(log.find("[r0] "), std::string::npos) << log;
+  EXPECT_EQ(log.find("[r1] "), std::string::npos) << log;
 }
 
 // Bad input: exit 2, the message from both ranks, nothing written to the run dir.

@@ -153,7 +153,7 @@ TEST(VqvaeCli, ImportRejectsCorruptFileAndWritesNothing) {
     f.write(len, 8);
     f << "{\"vqvae.x\":";
   }
-  auto r = test::run_command(cli("vqvae-import --config " + cfg + " " + (dir / "corrupt.safetensors")));
+  auto r = test::run_command(cli("vqvae-import --config " + cfg + " --weights " + (dir / "corrupt.safetensors")));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("corrupt.safetensors"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "run/vqvae/vqvae.safetensors"));

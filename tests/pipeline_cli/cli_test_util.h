@@ -1,0 +1,22 @@
+#pragma once
+// Running the built `motiongpt` as a user does, from a scratch folder (a command that
+// ends up on the embedded demo config writes runs/demo/ into its working directory).
+#include <string>
+
+#include "tests/common/test_env.h"
+
+namespace mg::test {
+
+// `cd DIR && ENV motiongpt ARGS`, stdout and stderr together.
+CommandResult motiongpt_in(const std::string& dir, const std::string& args, const std::string& env = "");
+
+// Writes DIR/NAME.yaml: work_dir DIR/NAME, a tiny synthetic dataset (prepare takes a
+// second or two); `run` holds more lines of the run section ("  log_level: warn\n"),
+// `sections` more sections. Returns the file's path.
+std::string write_tiny_config(const std::string& dir, const std::string& name, const std::string& run = "",
+                              const std::string& sections = "");
+
+// True when `text` has a line starting with a log timestamp "YYYY-MM-DD HH:MM:SS.mmm".
+bool has_dated_log_line(const std::string& text);
+
+}  // namespace mg::test
