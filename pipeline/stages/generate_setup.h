@@ -14,11 +14,5 @@ namespace mg {
 GenerateJob make_generate_job(const Config& c);
 // The files a generation reads (for the stage stamp).
 std::vector<std::string> generate_inputs(const Config& c);
-// Pipeline mode: for each generate.tasks entry, samples_per_task prompts from the first
-// motions of generate.split (their caption; conditions drawn from their codes as
-// `instruct` draws them).
-std::vector<PromptSpec> split_prompts(const Config& c, const GenerateJob& job);
-// <output>/index.json: one entry per sample (name, task, text, parsed, frames, dir).
-void write_generate_index(const Config& c, const std::vector<SampleResult>& results);
 
 }  // namespace mg

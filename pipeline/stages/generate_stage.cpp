@@ -1,13 +1,56 @@
+#include "core/error.h"
 #include "pipeline/stages/generate_setup.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/generate/answer_parser.h"
 #include "trainer/generate/pose_condition.h"
+#include "trainer/generate/sample_writer.h"
+#include "trainer/generate/split_prompts.h"
 
 namespace mg {
 namespace {
 
-// Prompts of one `motiongpt generate` invocation: --prompts FILE, or --text with
-// --task and a condition (--codes, or --motion FILE --frames a,b).
+// The three ways to say what to generate; exactly one is given.
+constexpr const char* kModes[] = {"text", "prompts", "from-split"};
+
+// The mode the flags ask for, after checking that every given flag applies to it and has
+// a valid value: a flag that would be ignored is an error naming it.
+std::string checked_mode(const StageArgs& a) {
+  std::vector<std::string> modes;
+  for (const char* m : kModes)
+    if (a.has(m)) modes.push_back(m);
+  if (modes.empty())
+    throw bad_input("nothing to generate").field("generate")
+        .hint("give --text \"...\", --prompts FILE, or --from-split (what `pipeline run` makes)");
+  if (modes.size() > 1)
+    throw bad_input("--" + modes[0] + " and --" + modes[1] + " exclude each other").field("--" + modes[1]);
+  const std::string mode = modes[0];
+  for (const char* f : {"task", "codes", "motion", "frames", "name"})
+    if (a.has(f) && mode != "text")
+      throw bad_input("applies only with --text, not with --" + mode).field(std::string("--") + f);
+  if (mode != "text") return mode;
+  if (a.get("text").empty()) throw bad_input("is empty").field("--text");
+  TaskKind task = TaskKind::T2M;
+  try {
+    task = parse_task(a.get("task"));
+  } catch (const Error&) {
+    throw bad_input("unknown task '" + a.get("task") + "'").field("--task")
+        .hint("one of t2m, init, last, key, inbetween");
+  }
+  if (task == TaskKind::T2M) {
+    for (const char* f : {"codes", "motion", "frames"})
+      if (a.has(f)) throw bad_input("is a pose condition, --task t2m takes none").field(std::string("--") + f)
+                        .hint("use --task init, last, key or inbetween");
+  } else if (a.has("codes") == a.has("motion")) {
+    throw bad_input(a.has("codes") ? "--codes and --motion exclude each other"
+                                   : "--task " + a.get("task") + " needs a pose condition")
+        .field("--task").hint("give --codes 12,40 or --motion FILE [--frames 0,60]");
+  }
+  if (a.has("frames") && !a.has("motion")) throw bad_input("applies only with --motion").field("--frames");
+  return mode;
+}
+
+// Prompts of --prompts FILE, or of --text with --task and a condition (--codes, or
+// --motion FILE --frames a,b).
 std::vector<PromptSpec> cli_prompts(const GenerateJob& job, const StageArgs& a) {
   if (a.has("prompts")) return read_prompt_file(a.get("prompts"), job.vqvae.nb_code);
   PromptSpec p;
@@ -32,30 +75,39 @@ Stage make_generate_stage() {
   s.name = "generate";
   s.summary = "text (+ pose tokens) -> motion codes -> features, joints, BVH, GIF";
   s.usage =
-      "In `pipeline run`: one sample per generate.tasks entry from the first test motions.\n"
-      "Alone: --text \"a person waves\" [--task init --codes 12,40 | --motion clip.npy\n"
-      "--frames 0,1] or --prompts prompts.jsonl (one JSON object per line: text, task,\n"
-      "codes, name). Samples go to <work_dir>/<generate.output>/<name>/.";
+      "One of:\n"
+      "  --text \"a person waves\" [--task t2m | --task init|last|key|inbetween (--codes 12,40 |\n"
+      "      --motion clip.npy [--frames 0,1])] [--name NAME]\n"
+      "  --prompts prompts.jsonl   one JSON object per line: text, task, codes, name\n"
+      "  --from-split              what `pipeline run` makes: generate.samples_per_task samples\n"
+      "      per generate.tasks entry from the first generate.split motions, and index.json\n"
+      "A flag that does not apply to the chosen mode is an error. Samples go to\n"
+      "<work_dir>/<generate.output>/<name>/.";
   s.in_pipeline = true;
   s.sections = {"model", "generate", "vqvae", "instruct"};
   s.flags = {{"text", "motion description", true, ""},
-             {"task", "t2m | init | last | key | inbetween", true, "t2m"},
+             {"task", "t2m | init | last | key | inbetween (with --text)", true, "t2m"},
              {"codes", "condition codes, e.g. 12,40,301", true, ""},
              {"motion", "condition motion: .npy features/joints or .bvh", true, ""},
              {"frames", "frames of --motion to condition on, e.g. 0 or 0,60,120", true, "0"},
              {"prompts", "JSON-lines prompt file", true, ""},
-             {"name", "sample folder name", true, "sample"}};
+             {"from-split", "samples of the generate.split motions (the pipeline's mode)", false, ""},
+             {"name", "sample folder name (with --text)", true, "sample"}};
+  s.pipeline_flags = {{"from-split", "true"}};
   s.inputs = generate_inputs;
   s.outputs = [](const Config& c) { return std::vector<std::string>{c.in_work_dir(c.generate.output) + "/index.json"}; };
   s.run = [](const Config& c, const StageArgs& a) {
+    const std::string mode = checked_mode(a);
     GenerateJob job = make_generate_job(c);
-    if (a.has("text") || a.has("prompts")) {
-      for (const auto& r : run_generate(job, cli_prompts(job, a)))
-        spdlog::info("{}: {} codes{} -> {}", r.prompt.name, r.codes.size(),
-                     r.strict_ok ? "" : " (answer did not parse: " + r.error + ")", r.dir);
+    if (mode == "from-split") {
+      const auto prompts = split_prompts(c.in_work_dir(c.data.output), c.in_work_dir(c.tokenize.output),
+                                         c.generate, c.instruct, job.seed);
+      write_sample_index(job.output_dir, run_generate(job, prompts));
       return 0;
     }
-    write_generate_index(c, run_generate(job, split_prompts(c, job)));  // pipeline mode
+    for (const auto& r : run_generate(job, cli_prompts(job, a)))
+      spdlog::info("{}: {} codes{} -> {}", r.prompt.name, r.codes.size(),
+                   r.strict_ok ? "" : " (answer did not parse: " + r.error + ")", r.dir);
     return 0;
   };
   return s;

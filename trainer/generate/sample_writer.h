@@ -10,6 +10,10 @@ namespace mg {
 // folder's sample.json is written last.
 std::string write_sample(const GenerateJob& job, const SampleResult& r);
 
+// <output_dir>/index.json, one entry per sample (name, task, text, parsed, codes, dir),
+// written atomically.
+void write_sample_index(const std::string& output_dir, const std::vector<SampleResult>& results);
+
 // Frames of the generated motion that show the pose condition: the first / last
 // windows for init / last / inbetween, and every window whose code is a key code.
 std::vector<int64_t> condition_frames(const SampleResult& r, int downsample);

@@ -1,0 +1,46 @@
+#include "trainer/generate/split_prompts.h"
+
+#include "core/error.h"
+#include "dataprep/h5/codes_file.h"
+#include "dataprep/h5/motions_file.h"
+#include "dataprep/instruct/conditions.h"
+#include "dataprep/instruct/example_rng.h"
+
+namespace mg {
+
+std::vector<PromptSpec> split_prompts(const std::string& motions_path, const std::string& codes_path,
+                                      const GenerateOptions& opts, const InstructOptions& instruct,
+                                      uint64_t seed) {
+  const MotionsFile m = read_motions(motions_path);
+  const CodesFile codes = read_codes(codes_path);
+  auto split = codes.splits.find(opts.split);
+  if (split == codes.splits.end() || split->second.empty())
+    throw bad_input("split '" + opts.split + "' is missing or empty").file(codes_path);
+  std::vector<int64_t> caption_of(m.ids.size(), -1);
+  for (size_t k = 0; k < m.caption_motion.size(); ++k)
+    if (caption_of[size_t(m.caption_motion[k])] < 0) caption_of[size_t(m.caption_motion[k])] = int64_t(k);
+  std::vector<PromptSpec> prompts;
+  for (const auto& name : opts.tasks) {
+    const TaskKind task = parse_task(name);
+    int64_t made = 0;
+    for (int32_t s : split->second) {
+      if (made == opts.samples_per_task) break;
+      const int64_t cap = caption_of[size_t(codes.motion[size_t(s)])];
+      if (cap < 0 || codes.length(s) == 0) continue;
+      PromptSpec p;
+      p.name = name + "_" + codes.ids[size_t(s)];
+      p.text = m.caption_text[size_t(cap)];
+      p.task = task;
+      const int16_t* seq = codes.codes.data() + codes.offsets[size_t(s)];
+      ExampleRng rng(seed, {uint64_t(s), uint64_t(task), 99});
+      for (int16_t v : choose_condition(task, seq, size_t(codes.length(s)), instruct, rng)) p.condition.push_back(v);
+      if (task != TaskKind::T2M && p.condition.empty()) continue;
+      prompts.push_back(std::move(p));
+      ++made;
+    }
+  }
+  if (prompts.empty()) throw bad_input("no prompts could be made from split " + opts.split).file(codes_path);
+  return prompts;
+}
+
+}  // namespace mg
