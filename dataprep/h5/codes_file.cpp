@@ -2,6 +2,7 @@
 #include "dataprep/h5/codes_file.h"
 
 #include "core/atomic_file.h"
+#include "core/build_info.h"
 #include "core/error.h"
 #include "core/strings.h"
 #include "dataprep/h5/h5io.h"
@@ -39,6 +40,7 @@ void write_body(H5File& f, const CodesFile& c) {
   f.set_attr("/", "vqvae_sha256", c.vqvae_sha256);
   f.set_attr("/", "motions_sha256", c.motions_sha256);
   f.set_attr("/", "config", c.config_yaml);
+  f.set_attr("/", "motiongpt_version", build_version());
   f.write_strings("/ids", c.ids);
   f.write("/motion", c.motion);
   f.write("/start", c.start);

@@ -1,7 +1,8 @@
 #pragma once
 // codes.h5 (written by `tokenize`, read by instruct, generate, evaluate). Version 1:
 //   attrs  format="motiongpt.codes", version=1, codebook_size, downsample,
-//          vqvae_sha256, motions_sha256, config
+//          vqvae_sha256, motions_sha256, config, motiongpt_version (the build that
+//          wrote it, core/build_info.h)
 //   /ids      (N) vlen utf-8 — the motion ids of motions.h5 (a crop gets "<id>#crop<k>")
 //   /motion   (N) int32 index of the source clip in motions.h5 /ids
 //   /start    (N) int32 first feature row of the encoded window

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "core/atomic_file.h"
+#include "core/build_info.h"
 #include "core/error.h"
 #include "core/strings.h"
 #include "dataprep/h5/h5io.h"
@@ -60,6 +61,7 @@ void write_body(H5File& h, const InstructionsFile& f) {
   h.set_attr("/", "eos_id", int64_t(f.eos_id));
   h.set_attr("/", "vocab_size", int64_t(f.vocab_size));
   h.set_attr("/", "config", f.config_yaml);
+  h.set_attr("/", "motiongpt_version", build_version());
   for (const auto& [name, s] : f.splits) {
     const std::string g = "/" + name + "/";
     h.write(g + "tokens", s.tokens);

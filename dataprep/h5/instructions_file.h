@@ -2,7 +2,8 @@
 // instructions.h5 (written by `instruct`, read by finetune / evaluate). Version 1:
 //   attrs  format="motiongpt.instructions", version=1, tokenizer_sha256,
 //          template_version, seed, max_seq_len, codes_sha256, motions_sha256,
-//          bos_id, eos_id, vocab_size, config
+//          bos_id, eos_id, vocab_size, config, motiongpt_version (the build that
+//          wrote it, core/build_info.h)
 //   /<split>/tokens      (sumL) int32   [BOS] prompt answer [EOS]
 //   /<split>/offsets     (N+1) int64
 //   /<split>/prompt_len  (N) int32      tokens before the response (BOS included)

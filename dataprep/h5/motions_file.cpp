@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "core/atomic_file.h"
+#include "core/build_info.h"
 #include "core/error.h"
 #include "core/json.h"
 #include "core/strings.h"
@@ -56,6 +57,7 @@ void write_body(H5File& f, const MotionsFile& m) {
   f.set_attr("/", "stats", m.stats);
   f.set_attr("/", "inputs_sha256", inputs_json(m.inputs_sha256));
   f.set_attr("/", "config", m.config_yaml);
+  f.set_attr("/", "motiongpt_version", build_version());
   f.write_strings("/ids", m.ids);
   f.write("/features", m.features, {m.offsets.back(), int64_t(m.feature_dim)});
   f.write("/offsets", m.offsets);

@@ -3,7 +3,8 @@
 // Layout, version 1 (DESIGN.md section 3; spec page docs in README "File formats"):
 //   attrs  format="motiongpt.motions", version=1, dataset, fps, joints, feature_dim,
 //          stats ("dataset"|"meta"|"file": which statistics /mean,/std hold),
-//          inputs_sha256 (JSON object path -> sha256), config
+//          inputs_sha256 (JSON object path -> sha256), config,
+//          motiongpt_version (the build that wrote it, core/build_info.h)
 //   /ids                 (N) vlen utf-8; mirrored ids keep the `M` prefix
 //   /features            (sumR, D) float32, chunked
 //   /offsets             (N+1) int64; clip i is rows [offsets[i], offsets[i+1])

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "core/atomic_file.h"
+#include "core/build_info.h"
 #include "core/json.h"
 #include "trainer/evaluate/metrics.h"
 
@@ -79,6 +80,7 @@ std::string report_markdown(const EvaluateReport& r, const std::string& title) {
     md += "| metric | value |\n|---|---|\n";
     for (const auto& [k, v] : r.t2m_metrics) md += "| " + k + " | " + fmt(v, reps) + " |\n";
   }
+  md += "\nMade by " + build_version() + ".\n";
   return md;
 }
 
@@ -106,6 +108,7 @@ void write_report(const std::string& dir, const EvaluateReport& r) {
   for (const auto& [k, v] : r.t2m_metrics) m[k] = value_json(v);
   j["t2m_metrics"] = m;
   j["evaluator_note"] = r.evaluator_note;
+  j["motiongpt_version"] = build_version();
   write_file_atomically(dir + "/report.json", j.dump(2) + "\n");
   write_file_atomically(dir + "/report.md", report_markdown(r, "MotionGPT evaluation"));
 }

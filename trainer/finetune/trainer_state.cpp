@@ -3,6 +3,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/build_info.h"
 #include "core/error.h"
 #include "core/json.h"
 #include "trainer/finetune/sampler.h"
@@ -40,6 +41,7 @@ std::string TrainerState::to_json() const {
   j["elapsed_s"] = elapsed_s;
   j["tokens_seen"] = tokens_seen;
   j["rng"] = "torch manual_seed(step_seed(seed, rank, step)) before every step";
+  j["motiongpt_version"] = build_version();  // the build that wrote it; not compared on resume
   return j.dump(2) + "\n";
 }
 

@@ -6,7 +6,7 @@
 //   {"format": "motiongpt.finetune_state", "version": 1, "step": 100, "world_size": 2,
 //    "global_batch": 256, "micro_batch": 4, "seed": 1234, "epoch": 1,
 //    "config_sha256": "...", "config": "<fingerprint text>", "elapsed_s": 812.5,
-//    "tokens_seen": 7340032, "rng": "..."}
+//    "tokens_seen": 7340032, "rng": "...", "motiongpt_version": "motiongpt 0.1.0 (...)"}
 #include <cstdint>
 #include <string>
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/atomic_file.h"
+#include "core/build_info.h"
 #include "core/json.h"
 #include "dataprep/bvh/bvh_writer.h"
 #include "dataprep/motion/skeleton.h"
@@ -78,6 +79,7 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
   j["parsed"] = r.strict_ok;
   j["error"] = r.error;
   j["frames"] = frames;
+  j["motiongpt_version"] = build_version();
   write_file_atomically(dir + "/sample.json", j.dump(2) + "\n");
   return dir;
 }

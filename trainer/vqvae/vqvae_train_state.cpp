@@ -7,6 +7,7 @@
 
 #include "checkpoints/safetensors/safetensors.h"
 #include "core/atomic_file.h"
+#include "core/build_info.h"
 #include "core/error.h"
 #include "core/json.h"
 #include "trainer/vqvae/vqvae_weights.h"
@@ -77,6 +78,7 @@ void write_checkpoint_files(const std::string& dir, Vqvae& model, const AdamW& o
   j["step"] = st.step;
   j["fingerprint"] = st.fingerprint;
   j["feature_dim"] = st.feature_dim;
+  j["motiongpt_version"] = build_version();  // the build that wrote it; not compared on resume
   write_file_atomically(dir + "/trainer_state.json", j.dump(2) + "\n");
 }
 
