@@ -18,6 +18,7 @@ const std::vector<Stage>& all_stages() {
       make_decode_command(),
       make_export_command(),
       make_lm_command(),
+      make_merge_command(),
       make_evaluator_import_command(),
   };
   return stages;

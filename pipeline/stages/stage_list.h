@@ -19,6 +19,7 @@ Stage make_vqvae_import_command();
 Stage make_decode_command();
 Stage make_export_command();
 Stage make_lm_command();
+Stage make_merge_command();
 Stage make_evaluator_import_command();
 
 }  // namespace mg

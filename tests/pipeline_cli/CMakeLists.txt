@@ -1,5 +1,17 @@
-mg_test(test_pipeline_cli LABELS integration DEPS mg_core mg_dataprep_h5)
+# The CLI as a user meets it (no libtorch in these tests), and `motiongpt merge`, whose
+# test loads the merged model (libtorch, on the shared precompiled header).
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM cli_srcs ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_merge.cpp)
+mg_test(test_pipeline_cli LABELS integration DEPS mg_core mg_dataprep_h5 SOURCES ${cli_srcs})
 add_dependencies(test_pipeline_cli motiongpt)
 target_compile_definitions(test_pipeline_cli PRIVATE
     MG_TEST_PROJECT_VERSION="${PROJECT_VERSION}"
     MG_TEST_TORCH_VERSION="${MG_TORCH_VERSION}")
+
+mg_test(test_pipeline_merge LABELS integration DEPS mg_trainer_llama
+        SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_merge.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli_test_util.cpp)
+add_dependencies(test_pipeline_merge motiongpt)
+mg_use_torch(test_pipeline_merge)
+# PIC like the shared torch PCH (an executable defaults to -fPIE, which gcc rejects).
+set_target_properties(test_pipeline_merge PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+target_compile_options(test_pipeline_merge PRIVATE -fPIC)

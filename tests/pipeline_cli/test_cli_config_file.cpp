@@ -14,7 +14,7 @@ namespace {
 // Every command that reads a config (`motiongpt --help` lists them).
 const char* const kConfigCommands[] = {"prepare", "vqvae-train", "tokenize", "instruct", "base-lm",
                                        "finetune", "generate", "evaluate", "config-show", "vqvae-import",
-                                       "decode", "export", "evaluator-import"};
+                                       "decode", "export", "evaluator-import", "merge"};
 
 class CliConfigFile : public ::testing::Test {
  protected:

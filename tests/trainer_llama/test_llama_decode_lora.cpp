@@ -79,7 +79,7 @@ TEST_F(LlamaFixture, LoraWithZeroBEqualsBaseAndMergeIsExact) {
   m.model->unmerge_lora();
   EXPECT_TRUE(torch::equal(m.model->forward(tokens, lengths), unmerged)) << "unmerge restores the base exactly";
   // the merged HF export reloads as a plain model with the adapted logits
-  save_merged(tmp_ / "merged", *m.model, DType::F32);
+  save_merged(tmp_ / "merged", *m.model, MergedLayout{});
   LoadedLlama merged = load_llama(tmp_ / "merged", fp_options(), nullptr);
   EXPECT_LT(rel_err(merged.model->forward(tokens, lengths), unmerged), 1e-5);
 }

@@ -265,18 +265,23 @@ void LlamaModel::unmerge_lora() {
     for (auto& [name, p] : layer.proj) p->unmerge();
 }
 
-std::vector<std::pair<std::string, torch::Tensor>> LlamaModel::export_weights() const {
+std::vector<std::pair<std::string, torch::Tensor>> LlamaModel::export_weights(
+    const std::function<bool(const std::string&)>& wanted) const {
   std::vector<std::pair<std::string, torch::Tensor>> out;
-  out.emplace_back("model.embed_tokens.weight", embed_);
+  auto add = [&](const std::string& name, const std::function<torch::Tensor()>& weight) {
+    if (!wanted || wanted(name)) out.emplace_back(name, weight());
+  };
+  add("model.embed_tokens.weight", [&] { return embed_; });
   for (size_t l = 0; l < layers_.size(); ++l) {
     const std::string p = "model.layers." + std::to_string(l) + ".";
-    out.emplace_back(p + "input_layernorm.weight", layers_[l].input_norm);
+    const Layer& layer = layers_[l];
+    add(p + "input_layernorm.weight", [&] { return layer.input_norm; });
     for (const auto& t : lora_target_names())
-      out.emplace_back(p + projection_path(t) + ".weight", layers_[l].proj.at(t)->effective_weight());
-    out.emplace_back(p + "post_attention_layernorm.weight", layers_[l].post_norm);
+      add(p + projection_path(t) + ".weight", [&] { return layer.proj.at(t)->effective_weight(); });
+    add(p + "post_attention_layernorm.weight", [&] { return layer.post_norm; });
   }
-  out.emplace_back("model.norm.weight", final_norm_);
-  if (!config_.tie_word_embeddings) out.emplace_back("lm_head.weight", head_);
+  add("model.norm.weight", [&] { return final_norm_; });
+  if (!config_.tie_word_embeddings) add("lm_head.weight", [&] { return head_; });
   return out;
 }
 

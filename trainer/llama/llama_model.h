@@ -13,6 +13,7 @@
 // Shapes: B batch, T/t tokens, H hidden, V vocab, nH/nKV heads, hd head_dim, r rank.
 #include <torch/torch.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -107,8 +108,10 @@ class LlamaModel : public torch::nn::Module {
   void merge_lora();
   void unmerge_lora();
 
-  // HF name -> effective weight (merged with LoRA when present), for save_merged.
-  std::vector<std::pair<std::string, torch::Tensor>> export_weights() const;
+  // HF name -> effective weight (merged with LoRA when present), for save_merged. With
+  // `wanted`, only the names it accepts are computed and returned (one shard at a time).
+  std::vector<std::pair<std::string, torch::Tensor>> export_weights(
+      const std::function<bool(const std::string&)>& wanted = nullptr) const;
   const LlamaConfig& config() const { return config_; }
   torch::Device device() const { return embed_.device(); }
   torch::ScalarType compute_dtype() const { return compute_; }

@@ -147,17 +147,44 @@ LoraOptions load_peft_adapter(const std::string& dir, LlamaModel& model) {
   return o;
 }
 
-void save_merged(const std::string& dir, const LlamaModel& model, DType dtype) {
-  const auto type = torch_dtype_of(dtype);
+void save_merged(const std::string& dir, const LlamaModel& model, const MergedLayout& layout) {
+  const auto type = torch_dtype_of(layout.dtype);
   if (type != torch::kFloat32 && type != torch::kBFloat16 && type != torch::kFloat16)
-    throw bad_input(std::string("merged weights must be F32, BF16 or F16, not ") + dtype_name(dtype));
+    throw bad_input(std::string("merged weights must be F32, BF16 or F16, not ") + dtype_name(layout.dtype));
   LlamaConfig c = model.config();
   c.torch_dtype = type == torch::kFloat32 ? "float32" : type == torch::kBFloat16 ? "bfloat16" : "float16";
+  // Every tensor's file, checked before anything is computed.
+  std::map<std::string, std::string> file_of;
+  model.export_weights([&](const std::string& name) {
+    if (layout.shard_of.empty()) {
+      file_of[name] = "model.safetensors";
+    } else {
+      auto it = layout.shard_of.find(name);
+      if (it == layout.shard_of.end()) throw internal_error("save_merged: no shard for tensor " + name);
+      file_of[name] = it->second;
+    }
+    return false;
+  });
+  std::set<std::string> files;
+  for (const auto& [name, file] : file_of) files.insert(file);
   make_dirs(dir);
-  SafetensorsWriter w;
-  std::vector<torch::Tensor> keep;
-  add_tensors(w, keep, model.export_weights(), type);
-  w.write(dir + "/model.safetensors");
+  Json weight_map = Json::object();
+  int64_t total = 0;
+  for (const std::string& file : files) {
+    SafetensorsWriter w;
+    for (const auto& [k, v] : layout.metadata) w.set_metadata(k, v);
+    std::vector<torch::Tensor> keep;
+    add_tensors(w, keep, model.export_weights([&](const std::string& n) { return file_of.at(n) == file; }), type);
+    for (const auto& t : keep) total += int64_t(t.nbytes());
+    w.write(dir + "/" + file);
+  }
+  if (!layout.shard_of.empty()) {
+    for (const auto& [name, file] : file_of) weight_map[name] = file;
+    Json index = Json::object();
+    index["metadata"]["total_size"] = total;
+    index["weight_map"] = weight_map;
+    write_file_atomically(dir + "/model.safetensors.index.json", index.dump(2) + "\n");
+  }
   write_file_atomically(dir + "/config.json", llama_config_json(c));
 }
 

@@ -4,6 +4,7 @@
 //   <dir>/adapter_model.safetensors
 //     base_model.model.model.layers.N.self_attn.q_proj.lora_A.weight (r, in), ...lora_B.weight (out, r)
 // Tensors are written float32 (PEFT loads them in the model's dtype).
+#include <map>
 #include <string>
 
 #include "checkpoints/safetensors/safetensors.h"
@@ -24,8 +25,17 @@ void save_peft_adapter(const std::string& dir, LlamaModel& model, const LoraOpti
 // mg::Error (BadInput) naming the file and key. Returns the options it read.
 LoraOptions load_peft_adapter(const std::string& dir, LlamaModel& model);
 
+// How save_merged lays out the weights.
+struct MergedLayout {
+  DType dtype = DType::F32;                     // F32, BF16 or F16
+  std::map<std::string, std::string> shard_of;  // tensor name -> file; empty = one model.safetensors
+  std::map<std::string, std::string> metadata;  // safetensors header metadata of every file
+};
+
 // Writes the merged model (W + scale*B*A for adapted projections) in the HF layout:
-// config.json + model.safetensors in `dtype` (F32/BF16/F16).
-void save_merged(const std::string& dir, const LlamaModel& model, DType dtype);
+// config.json and the weights, as one model.safetensors or as the shards of
+// layout.shard_of (which must name every tensor) + model.safetensors.index.json. Shards
+// are merged and written one at a time, so memory holds one shard. Each file atomic.
+void save_merged(const std::string& dir, const LlamaModel& model, const MergedLayout& layout);
 
 }  // namespace mg
