@@ -38,3 +38,13 @@ target_link_libraries(motiongpt PRIVATE mg_omp_defaults mg_warnings ${CMAKE_DL_L
 set_target_properties(motiongpt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(motiongpt motiongpt_cli)
 
+# `cmake --install build --prefix P`: P/bin/motiongpt, its libraries in P/lib/motiongpt/
+# where the launcher and the tokenizer look for them (core/install_layout.h), and the
+# presets in P/share/motiongpt/configs/. Nothing in the tree depends on P: it can be
+# moved. Libraries outside the build tree (an official libtorch in /opt, say) stay
+# reachable through their absolute RPATH.
+set_target_properties(motiongpt_cli mg_sentencepiece_shim PROPERTIES INSTALL_RPATH_USE_LINK_PATH TRUE)
+install(TARGETS motiongpt RUNTIME DESTINATION bin)
+install(TARGETS motiongpt_cli mg_sentencepiece_shim LIBRARY DESTINATION lib/motiongpt)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/configs/ DESTINATION share/motiongpt/configs
+        FILES_MATCHING PATTERN "*.yaml")

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/install_layout.h"
 
 namespace mg {
 namespace {
@@ -21,8 +22,8 @@ std::vector<std::string> candidates() {
   char exe[PATH_MAX];
   const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
   if (n > 0) {
-    std::string dir(exe, size_t(n));
-    paths.push_back(dir.substr(0, dir.rfind('/') + 1) + kShimName);
+    const std::string self(exe, size_t(n));
+    for (const auto& p : runtime_library_candidates(self.substr(0, self.rfind('/')), kShimName)) paths.push_back(p);
   }
   paths.push_back(MG_SPM_SHIM_PATH);
   return paths;

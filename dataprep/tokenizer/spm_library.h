@@ -1,7 +1,8 @@
 #pragma once
 // The SentencePiece shim (shim/sentencepiece_shim.h), loaded once per process with
 // dlopen(RTLD_NOW | RTLD_LOCAL | RTLD_DEEPBIND). Lookup order: $MOTIONGPT_SPM_SHIM, the
-// folder of the running executable, then the build tree's path compiled in.
+// places core/install_layout.h names beside the running executable (build tree or
+// install), then the build tree's path compiled in (for test executables elsewhere).
 #include "dataprep/tokenizer/shim/sentencepiece_shim.h"
 
 namespace mg {

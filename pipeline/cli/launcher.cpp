@@ -1,6 +1,7 @@
 // `motiongpt`: a launcher without libtorch. It settles the process environment that
 // libgomp reads when it is loaded (trainer/runtime/omp_defaults/omp_defaults.h says why),
-// then loads the program proper, libmotiongpt_cli.so next to this executable, and runs it.
+// then loads the program proper, libmotiongpt_cli.so (core/install_layout.h says where
+// it is), and runs it.
 #include <dlfcn.h>
 #include <limits.h>
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <cstdio>
 #include <string>
 
+#include "core/install_layout.h"
 #include "trainer/runtime/omp_defaults/omp_defaults.h"
 
 int main(int argc, char** argv) {
@@ -20,10 +22,25 @@ int main(int argc, char** argv) {
   }
   std::string dir(self, size_t(n));
   dir.erase(dir.rfind('/'));
-  const std::string lib = dir + "/libmotiongpt_cli.so";
-  void* h = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
+  void* h = nullptr;
+  std::string lib, tried;
+  for (const auto& path : mg::runtime_library_candidates(dir, "libmotiongpt_cli.so")) {
+    // A missing file is the expected miss of the other layout; any other failure is
+    // a broken library and is reported as is.
+    if (access(path.c_str(), F_OK) != 0) {
+      tried += "\n  " + path + ": not found";
+      continue;
+    }
+    lib = path;
+    h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+      std::fprintf(stderr, "motiongpt: cannot load %s: %s\n", path.c_str(), dlerror());
+      return 1;
+    }
+    break;
+  }
   if (!h) {
-    std::fprintf(stderr, "motiongpt: cannot load %s: %s\n", lib.c_str(), dlerror());
+    std::fprintf(stderr, "motiongpt: libmotiongpt_cli.so not found; tried:%s\n", tried.c_str());
     return 1;
   }
   using entry_fn = int (*)(int, char**);

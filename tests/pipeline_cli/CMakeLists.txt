@@ -6,7 +6,9 @@ mg_test(test_pipeline_cli LABELS integration DEPS mg_core mg_dataprep_h5 SOURCES
 add_dependencies(test_pipeline_cli motiongpt)
 target_compile_definitions(test_pipeline_cli PRIVATE
     MG_TEST_PROJECT_VERSION="${PROJECT_VERSION}"
-    MG_TEST_TORCH_VERSION="${MG_TORCH_VERSION}")
+    MG_TEST_TORCH_VERSION="${MG_TORCH_VERSION}"
+    MG_TEST_CMAKE="${CMAKE_COMMAND}"
+    MG_TEST_BUILD_DIR="${CMAKE_BINARY_DIR}")
 
 mg_test(test_pipeline_merge LABELS integration DEPS mg_trainer_llama
         SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_merge.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli_test_util.cpp)
