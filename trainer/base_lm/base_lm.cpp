@@ -42,7 +42,7 @@ BaseLmReport create_base_lm(const std::string& dir, const BaseLmInputs& inputs, 
     spdlog::info("base-lm: pretrained {} steps in {:.0f} s, loss {:.3f} -> {:.3f}", p.steps, p.seconds, p.first_loss,
                  p.last_loss);
     r.pretrain_loss = p.last_loss;
-    save_merged(dir, model, DType::F32);
+    save_merged(dir, model, MergedLayout{});
   } else {
     write_random_llama(dir, c, seed, DType::F32);
   }

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "core/atomic_file.h"
+#include "core/build_info.h"
 #include "core/json.h"
 
 namespace mg {
@@ -110,6 +111,7 @@ std::string report_markdown(const EvaluateReport& r, const std::string& title) {
       md += "| " + s.task + " | " + s.caption + " | " + codes_text(s.condition) + " | " + codes_text(s.answer) + " | " +
             codes_text(s.truth) + " | " + (s.reproduced ? "yes" : "no") + " |\n";
   }
+  md += "\nMade by " + build_version() + ".\n";
   return md;
 }
 
@@ -167,6 +169,7 @@ void write_report(const std::string& dir, const EvaluateReport& r) {
   }
   j["samples"] = samples;
   j["evaluator_note"] = r.evaluator_note;
+  j["motiongpt_version"] = build_version();
   write_file_atomically(dir + "/report.json", j.dump(2) + "\n");
   write_file_atomically(dir + "/report.md", report_markdown(r, "MotionGPT evaluation"));
 }

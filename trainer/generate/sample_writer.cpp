@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/atomic_file.h"
+#include "core/build_info.h"
 #include "core/json.h"
 #include "dataprep/bvh/bvh_writer.h"
 #include "dataprep/motion/skeleton.h"
@@ -78,8 +79,24 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
   j["parsed"] = r.strict_ok;
   j["error"] = r.error;
   j["frames"] = frames;
+  j["motiongpt_version"] = build_version();
   write_file_atomically(dir + "/sample.json", j.dump(2) + "\n");
   return dir;
+}
+
+void write_sample_index(const std::string& output_dir, const std::vector<SampleResult>& results) {
+  Json arr = Json::array();
+  for (const auto& r : results) {
+    Json j = Json::object();
+    j["name"] = r.prompt.name;
+    j["task"] = task_name(r.prompt.task);
+    j["text"] = r.prompt.text;
+    j["parsed"] = r.strict_ok;
+    j["codes"] = int64_t(r.codes.size());
+    j["dir"] = r.dir;
+    arr.push_back(j);
+  }
+  write_file_atomically(output_dir + "/index.json", arr.dump(2) + "\n");
 }
 
 }  // namespace mg

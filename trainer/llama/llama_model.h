@@ -13,6 +13,7 @@
 // Shapes: B batch, T/t tokens, H hidden, V vocab, nH/nKV heads, hd head_dim, r rank.
 #include <torch/torch.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -108,8 +109,10 @@ class LlamaModel : public torch::nn::Module {
   void merge_lora();
   void unmerge_lora();
 
-  // HF name -> effective weight (merged with LoRA when present), for save_merged.
-  std::vector<std::pair<std::string, torch::Tensor>> export_weights() const;
+  // HF name -> effective weight (merged with LoRA when present), for save_merged. With
+  // `wanted`, only the names it accepts are computed and returned (one shard at a time).
+  std::vector<std::pair<std::string, torch::Tensor>> export_weights(
+      const std::function<bool(const std::string&)>& wanted = nullptr) const;
   // HF name -> the base tensors themselves (no LoRA), and making all of them trainable:
   // full-parameter training of a small base (the demo's pretraining). Needs float32
   // tensors the model owns (not a read-only mapping of a file): mg::Error otherwise.

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/build_info.h"
 #include "core/error.h"
 #include "core/json.h"
 #include "core/random.h"
@@ -42,6 +43,7 @@ std::string TrainerState::to_json() const {
   for (const auto& [k, v] : last)
     if (std::isfinite(v)) l[k] = v;
   j["last"] = l;
+  j["motiongpt_version"] = build_version();  // the build that wrote it; not compared on resume
   return j.dump(2) + "\n";
 }
 
