@@ -1,12 +1,15 @@
 #include "core/json.h"
 
 #include <cctype>
-#include <cerrno>
+#include <charconv>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "core/error.h"
+#include "core/utf8.h"
 
 namespace mg {
 namespace {
@@ -66,7 +69,15 @@ class Parser {
     if (c == 'f') { expect_word("false"); return Json(false); }
     if (c == 'n') { expect_word("null"); return Json(); }
     if (c == '-' || (c >= '0' && c <= '9')) return number();
-    fail(std::string("unexpected character '") + c + "'");
+    fail("unexpected character " + quoted_byte(c));
+  }
+
+  static std::string quoted_byte(char c) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7F) return std::string("'") + c + "'";
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "0x%02X", u);
+    return buf;
   }
 
   Json object(int depth) {
@@ -139,6 +150,15 @@ class Parser {
       unsigned char c = static_cast<unsigned char>(s_[pos_++]);
       if (c == '"') return out;
       if (c < 0x20) fail("control character in string");
+      if (c >= 0x80) {
+        --pos_;
+        const size_t len = utf8_sequence_length(reinterpret_cast<const unsigned char*>(s_.data()),
+                                                pos_, s_.size());
+        if (len == 0) fail("invalid UTF-8 in string");
+        out.append(s_, pos_, len);
+        pos_ += len;
+        continue;
+      }
       if (c != '\\') { out += char(c); continue; }
       if (pos_ >= s_.size()) fail("unterminated escape");
       char e = s_[pos_++];
@@ -166,7 +186,7 @@ class Parser {
           append_utf8(out, cp);
           break;
         }
-        default: fail(std::string("bad escape '\\") + e + "'");
+        default: fail("bad escape after '\\': " + quoted_byte(e));
       }
     }
   }
@@ -189,16 +209,32 @@ class Parser {
       if (!std::isdigit((unsigned char)peek())) fail("bad number exponent");
       while (std::isdigit((unsigned char)peek())) ++pos_;
     }
-    std::string text = s_.substr(start, pos_ - start);
+    // from_chars: exact, and independent of the C locale's decimal separator.
+    const char* first = s_.data() + start;
+    const char* last = s_.data() + pos_;
+    const std::string text(first, last);
     if (integral) {
-      errno = 0;
-      long long v = std::strtoll(text.c_str(), nullptr, 10);
-      if (errno == ERANGE) fail("integer out of 64-bit range: " + text);
-      return Json(int64_t(v));
+      int64_t v = 0;
+      if (std::from_chars(first, last, v).ec != std::errc()) fail("integer out of 64-bit range: " + text);
+      return Json(v);
     }
-    double d = std::strtod(text.c_str(), nullptr);
-    if (!std::isfinite(d)) fail("number out of range: " + text);
+    double d = 0;
+    const std::errc ec = std::from_chars(first, last, d).ec;
+    if (ec == std::errc::result_out_of_range && decimal_exponent(text) < 0)
+      return Json(text[0] == '-' ? -0.0 : 0.0);  // underflow rounds to zero, as everywhere
+    if (ec != std::errc() || !std::isfinite(d)) fail("number out of range: " + text);
     return Json(d);
+  }
+
+  // The power of ten of the leading digit of a valid JSON number ("0.002e-5": -8).
+  static int64_t decimal_exponent(const std::string& t) {
+    const size_t e = t.find_first_of("eE");
+    const std::string mantissa = t.substr(0, e);
+    const int64_t exp = e == std::string::npos ? 0 : std::strtoll(t.c_str() + e + 1, nullptr, 10);
+    const size_t point = std::min(mantissa.find('.'), mantissa.size());
+    const size_t lead = mantissa.find_first_of("123456789");
+    if (lead == std::string::npos) return -1;  // all zeros: a zero never overflows
+    return exp + (lead < point ? int64_t(point - lead) - 1 : -int64_t(lead - point));
   }
 
   const std::string& s_;
@@ -207,7 +243,17 @@ class Parser {
   size_t pos_ = 0;
 };
 
-void dump_string(std::string& out, const std::string& s) {
+// "a.b[2].c" for messages; the top level is "(top level)".
+std::string shown_path(const std::string& path) {
+  return path.empty() ? "(top level)" : escape_invalid_utf8(path[0] == '.' ? path.substr(1) : path);
+}
+
+void dump_string(std::string& out, const std::string& s, const std::string& path) {
+  const size_t bad = first_invalid_utf8(s);
+  if (bad != std::string::npos)
+    throw bad_input("text is not valid UTF-8 (byte " + std::to_string(bad) + " of \"" +
+                    escape_invalid_utf8(s) + "\"); JSON holds UTF-8 only")
+        .field(shown_path(path));
   out += '"';
   for (unsigned char c : s) {
     switch (c) {
@@ -229,7 +275,33 @@ void dump_string(std::string& out, const std::string& s) {
   out += '"';
 }
 
+void dump_number(std::string& out, double v, const std::string& path) {
+  if (!std::isfinite(v))
+    throw internal_error(std::string(std::isnan(v) ? "NaN" : "an infinite number") +
+                         " cannot be written as JSON")
+        .field(shown_path(path))
+        .hint("a field that may have no value is written with Json::number_or_null");
+  // The shortest digits that parse back to v, laid out as Python's repr does: fixed
+  // notation for decimal exponents -4 .. 15 (0.0005, 1e+16), scientific otherwise.
+  char buf[400];
+  char* end = std::to_chars(buf, buf + sizeof buf - 1, v, std::chars_format::scientific).ptr;
+  *end = '\0';
+  const int exp = std::atoi(std::find(buf, end, 'e') + 1);
+  if (exp >= -4 && exp < 16) end = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed).ptr;
+  const size_t start = out.size();
+  out.append(buf, size_t(end - buf));
+  // Keep the type on a round trip: 1.0 stays a double, not the integer 1.
+  if (out.find_first_of(".e", start) == std::string::npos) out += ".0";
+}
+
 }  // namespace
+
+Json::Json(uint64_t v) {
+  if (v <= uint64_t(std::numeric_limits<int64_t>::max())) *this = Json(int64_t(v));
+  else *this = Json(double(v));
+}
+
+Json Json::number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(); }
 
 bool Json::as_bool(const std::string& what) const {
   if (!is_bool()) throw mismatch(what, "a boolean", type_);
@@ -283,27 +355,27 @@ size_t Json::size() const {
   return 0;
 }
 
-void Json::dump_to(std::string& out, int indent, int level) const {
+void Json::dump_to(std::string& out, int indent, int level, std::string& path) const {
   auto newline = [&](int lvl) {
     if (indent > 0) { out += '\n'; out.append(size_t(indent * lvl), ' '); }
   };
   switch (type_) {
     case Type::Null: out += "null"; break;
     case Type::Bool: out += bool_ ? "true" : "false"; break;
-    case Type::Number: {
-      if (is_int_) { out += std::to_string(int_); break; }
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.17g", num_);
-      out += buf;
+    case Type::Number:
+      if (is_int_) out += std::to_string(int_);
+      else dump_number(out, num_, path);
       break;
-    }
-    case Type::String: dump_string(out, str_); break;
+    case Type::String: dump_string(out, str_, path); break;
     case Type::Array: {
       out += '[';
+      const size_t path_len = path.size();
       for (size_t i = 0; i < arr_->size(); ++i) {
-        if (i) out += indent > 0 ? "," : ",";
+        if (i) out += ',';
         newline(level + 1);
-        (*arr_)[i].dump_to(out, indent, level + 1);
+        path += "[" + std::to_string(i) + "]";
+        (*arr_)[i].dump_to(out, indent, level + 1, path);
+        path.resize(path_len);
       }
       if (!arr_->empty()) newline(level);
       out += ']';
@@ -312,13 +384,16 @@ void Json::dump_to(std::string& out, int indent, int level) const {
     case Type::Object: {
       out += '{';
       bool first = true;
+      const size_t path_len = path.size();
       for (const auto& [k, v] : *obj_) {
         if (!first) out += ',';
         first = false;
         newline(level + 1);
-        dump_string(out, k);
+        path += "." + k;
+        dump_string(out, k, path);
         out += indent > 0 ? ": " : ":";
-        v.dump_to(out, indent, level + 1);
+        v.dump_to(out, indent, level + 1, path);
+        path.resize(path_len);
       }
       if (!obj_->empty()) newline(level);
       out += '}';
@@ -328,8 +403,8 @@ void Json::dump_to(std::string& out, int indent, int level) const {
 }
 
 std::string Json::dump(int indent) const {
-  std::string out;
-  dump_to(out, indent, 0);
+  std::string out, path;
+  dump_to(out, indent, 0, path);
   return out;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 // A small strict JSON value + parser + writer (RFC 8259). Used for safetensors headers,
 // Hugging Face config.json, PEFT adapter configs, manifests and JSONL prompt files.
-// Hostile input is expected: nesting depth is bounded, numbers are range-checked, and
-// every failure is an mg::Error (BadInput) with the byte offset.
+// Hostile input is expected: nesting depth is bounded, numbers are range-checked, text
+// must be UTF-8, and every failure is an mg::Error (BadInput) with the byte offset.
+// Output is always valid JSON that Python's json module reads back to the same values:
+// numbers in their shortest round-trip form, no NaN/Infinity, UTF-8 text only.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -22,7 +24,7 @@ class Json {
   Json(bool b) : type_(Type::Bool), bool_(b) {}
   Json(int v) : type_(Type::Number), num_(v), is_int_(true), int_(v) {}
   Json(int64_t v) : type_(Type::Number), num_(double(v)), is_int_(true), int_(v) {}
-  Json(uint64_t v) : Json(int64_t(v)) {}
+  Json(uint64_t v);  // past INT64_MAX: a (rounded) double
   Json(double v) : type_(Type::Number), num_(v) {}
   Json(const char* s) : type_(Type::String), str_(s) {}
   Json(std::string s) : type_(Type::String), str_(std::move(s)) {}
@@ -30,6 +32,10 @@ class Json {
   Json(Object o) : type_(Type::Object), obj_(std::make_shared<Object>(std::move(o))) {}
   static Json array() { return Json(Array{}); }
   static Json object() { return Json(Object{}); }
+  // `v`, or null when it is NaN or infinite: for the fields whose format says that null
+  // means "no value" (a metric that could not be computed). Elsewhere store the double
+  // itself, and dump() refuses a non-finite one.
+  static Json number_or_null(double v);
 
   Type type() const { return type_; }
   bool is_null() const { return type_ == Type::Null; }
@@ -58,16 +64,23 @@ class Json {
   void push_back(Json v);
   size_t size() const;  // elements of an array or object, else 0
 
-  // Compact by default; indent > 0 pretty-prints.
+  // Compact by default; indent > 0 pretty-prints. Numbers: integers as integers, doubles
+  // in the shortest form that parses back to the same double, always with a '.' or an
+  // exponent ("0.05", "1.0", "1e+300"). Control characters are escaped, other text is
+  // written as UTF-8. Throws mg::Error naming the key path ("steps[2].loss"): Internal
+  // for a NaN or infinite number (JSON has none), BadInput for a key or string that is
+  // not valid UTF-8 (text from a file or a name the user gave).
   std::string dump(int indent = 0) const;
 
   // Parses exactly one JSON value (surrounding whitespace allowed). `source` names the
-  // input in errors. max_depth bounds nesting.
+  // input in errors. max_depth bounds nesting. Rejected: trailing characters, invalid
+  // UTF-8, unpaired surrogate escapes, a key that appears twice in one object (the error
+  // names it), integers past 64 bits, numbers past the double range.
   static Json parse(const std::string& text, const std::string& source = "json",
                     int max_depth = 64);
 
  private:
-  void dump_to(std::string& out, int indent, int level) const;
+  void dump_to(std::string& out, int indent, int level, std::string& path) const;
   Type type_ = Type::Null;
   bool bool_ = false;
   double num_ = 0;

@@ -8,6 +8,7 @@
 #include "checkpoints/safetensors/safetensors.h"
 #include "core/error.h"
 #include "core/json.h"
+#include "core/utf8.h"
 
 namespace mg {
 namespace {
@@ -21,30 +22,10 @@ uint64_t read_le64(const uint8_t* p) {
   return v;
 }
 
-// Length of the valid UTF-8 sequence at s[i..n), or 0 if it is not one (overlong forms,
-// surrogates and code points past U+10FFFF are invalid, as in RFC 3629).
-size_t utf8_sequence(const uint8_t* s, size_t i, size_t n) {
-  uint8_t c = s[i];
-  if (c < 0x80) return 1;
-  size_t len = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 ? 2 : 0;
-  if (len == 0 || c > 0xF4 || i + len > n) return 0;
-  uint32_t cp = c & (0x7F >> len);
-  for (size_t k = 1; k < len; ++k) {
-    if ((s[i + k] & 0xC0) != 0x80) return 0;
-    cp = (cp << 6) | (s[i + k] & 0x3F);
-  }
-  if ((len == 3 && cp < 0x800) || (len == 4 && (cp < 0x10000 || cp > 0x10FFFF))) return 0;
-  if (cp >= 0xD800 && cp <= 0xDFFF) return 0;
-  return len;
-}
-
 void check_utf8(const uint8_t* s, size_t n, const std::string& source) {
-  for (size_t i = 0; i < n;) {
-    size_t len = utf8_sequence(s, i, n);
-    if (len == 0)
-      throw bad_input("header is not valid UTF-8 at byte " + std::to_string(8 + i)).file(source);
-    i += len;
-  }
+  const size_t bad = first_invalid_utf8(reinterpret_cast<const char*>(s), n);
+  if (bad != std::string::npos)
+    throw bad_input("header is not valid UTF-8 at byte " + std::to_string(8 + bad)).file(source);
 }
 
 Error tensor_error(const std::string& msg, const std::string& source, const std::string& name) {

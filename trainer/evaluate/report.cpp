@@ -20,10 +20,11 @@ MetricValue over_repeats(const std::vector<double>& v, int64_t per_repeat) {
   return {m.mean, m.interval};
 }
 
+// null for a metric that could not be computed (NaN), as report.json documents.
 Json value_json(const MetricValue& v) {
   Json j = Json::object();
-  j["mean"] = v.mean;
-  j["interval95"] = v.interval;
+  j["mean"] = Json::number_or_null(v.mean);
+  j["interval95"] = Json::number_or_null(v.interval);
   return j;
 }
 

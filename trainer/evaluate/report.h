@@ -22,7 +22,8 @@ TaskConsistency summarize_consistency(const std::string& task, const std::vector
 void add_evaluator_metrics(const EvaluateJob& job, const MotionsFile& motions,
                            const std::vector<EvalItem>& items, EvaluateReport& report);
 
-// report.json and report.md, atomically.
+// report.json and report.md, atomically. In report.json a value that could not be
+// computed (NaN: no item, a degenerate covariance) is null.
 void write_report(const std::string& dir, const EvaluateReport& report);
 
 }  // namespace mg

@@ -12,6 +12,7 @@ add_executable(fuzz_safetensors_header
     ${CMAKE_SOURCE_DIR}/checkpoints/safetensors/header.cpp
     ${CMAKE_SOURCE_DIR}/checkpoints/safetensors/dtype.cpp
     ${CMAKE_SOURCE_DIR}/core/json.cpp
+    ${CMAKE_SOURCE_DIR}/core/utf8.cpp
     ${CMAKE_SOURCE_DIR}/core/error.cpp)
 target_include_directories(fuzz_safetensors_header PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_options(fuzz_safetensors_header PRIVATE ${fuzz_flags} -g -O1)
