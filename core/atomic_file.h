@@ -1,17 +1,24 @@
 #pragma once
-// Atomic outputs: a stage's output is complete or absent. Write to `<path>.partial`,
-// fsync, rename over `<path>`, fsync the directory (LevelDB's CURRENT discipline).
+// Atomic outputs: a stage's output is complete or absent. Write to a temporary sibling
+// `<path>.<host>-<pid>-<n>.partial` (unique per writer, so two writers of one file never
+// share it), fsync, rename over `<path>`, fsync the directory (LevelDB's CURRENT
+// discipline). Every failure of the file system is an io_error naming `path` (exit 2).
 #include <functional>
 #include <string>
 
 namespace mg {
 
-// Path of the temporary sibling used while `path` is being written.
+// A fresh name for the temporary sibling of `path`: every call gives another one.
 std::string partial_path(const std::string& path);
 
+// Removes the temporary siblings of `path` that writers on this host left when they
+// died (their process is gone); those of live writers and of other hosts stay.
+void remove_stale_partials(const std::string& path);
+
 // Calls `write(tmp_path)` to produce the file at tmp_path, then fsyncs and renames it to
-// `path`. If `write` throws, the partial file is removed and the exception propagates;
-// an existing file at `path` is left untouched.
+// `path`. If `write` throws, the partial file is removed and the exception propagates
+// (an mg::Error that names tmp_path names `path` instead); an existing file at `path` is
+// left untouched.
 void write_atomically(const std::string& path,
                       const std::function<void(const std::string& tmp_path)>& write);
 

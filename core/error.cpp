@@ -1,5 +1,8 @@
 #include "core/error.h"
 
+#include <cerrno>
+#include <cstring>
+
 namespace mg {
 
 Error::Error(ErrorKind kind, std::string message)
@@ -25,5 +28,15 @@ void Error::rebuild() {
 
 Error bad_input(const std::string& message) { return Error(ErrorKind::BadInput, message); }
 Error internal_error(const std::string& message) { return Error(ErrorKind::Internal, message); }
+
+Error io_error(const std::string& action, const std::string& path, int err) {
+  Error e = bad_input(action + ": " + std::strerror(err));
+  e.file(path);
+  if (err == ENOSPC || err == EDQUOT || err == EFBIG)
+    e.hint("free space on that disk (or raise the quota or file-size limit) and run the command again");
+  else if (err == EACCES || err == EPERM || err == EROFS)
+    e.hint("check the permissions of the file and its folder, and that the disk is not read-only");
+  return e;
+}
 
 }  // namespace mg

@@ -50,6 +50,12 @@ class Error : public std::runtime_error {
 
 // Bad user input or config: exit code 2.
 Error bad_input(const std::string& message);
+// A system call on `path` failed with errno `err` (open, read, write, fsync, rename):
+// a full disk, a quota, a file-size limit, a missing permission, a read-only or failing
+// device. That is the user's environment, not our bug: BadInput (exit code 2) in every
+// stage, the message naming the file and the system's reason, with a hint for the
+// out-of-space cases (ENOSPC, EDQUOT, EFBIG). `action` says what failed ("write").
+Error io_error(const std::string& action, const std::string& path, int err);
 // A broken invariant of our own: exit code 1.
 Error internal_error(const std::string& message);
 

@@ -1,24 +1,13 @@
 // safetensors writer: tensors are laid out in the order they were added, the JSON
 // header is padded with spaces so the data buffer starts 8-byte aligned, and the file
 // appears atomically (temp + fsync + rename).
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-
 #include "checkpoints/safetensors/safetensors.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_writer.h"
 #include "core/json.h"
 
 namespace mg {
-namespace {
-
-void write_all(std::FILE* f, const void* data, size_t n, const std::string& path) {
-  if (n > 0 && std::fwrite(data, 1, n, f) != n)
-    throw internal_error(std::string("write failed: ") + std::strerror(errno)).file(path);
-}
-
-}  // namespace
 
 void SafetensorsWriter::add(const std::string& name, DType dtype,
                             const std::vector<int64_t>& shape, const void* data, size_t nbytes) {
@@ -68,18 +57,11 @@ void SafetensorsWriter::write(const std::string& path) const {
   for (int i = 0; i < 8; ++i) len[i] = uint8_t(uint64_t(text.size()) >> (8 * i));
 
   write_atomically(path, [&](const std::string& tmp) {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw internal_error(std::string("cannot create: ") + std::strerror(errno)).file(tmp);
-    try {
-      write_all(f, len, 8, tmp);
-      write_all(f, text.data(), text.size(), tmp);
-      for (const Entry& e : entries_) write_all(f, e.data, e.nbytes, tmp);
-    } catch (...) {
-      std::fclose(f);
-      throw;
-    }
-    if (std::fclose(f) != 0)
-      throw internal_error(std::string("write failed: ") + std::strerror(errno)).file(tmp);
+    FileWriter out(tmp);
+    out.write(len, 8);
+    out.write(text);
+    for (const Entry& e : entries_) out.write(e.data, e.nbytes);
+    out.close();
   });
 }
 

@@ -5,7 +5,6 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 
 #include "core/atomic_file.h"
@@ -17,7 +16,7 @@ namespace {
 
 void rename_or_throw(const std::string& from, const std::string& to) {
   if (std::rename(from.c_str(), to.c_str()) != 0)
-    throw internal_error("cannot rename " + from + ": " + std::strerror(errno)).file(to);
+    throw io_error("cannot rename " + from, to, errno);
 }
 
 }  // namespace

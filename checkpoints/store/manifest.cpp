@@ -2,17 +2,13 @@
 // sizes first (cheap, catches truncation) and then every checksum.
 #include "checkpoints/store/manifest.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 
 #include "checkpoints/store/checkpoint_store.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_writer.h"
 #include "core/json.h"
 #include "core/sha256.h"
 
@@ -41,22 +37,10 @@ std::vector<std::string> collect_files(const std::string& dir) {
 }
 
 void write_and_sync(const std::string& path, const std::string& content) {
-  int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw internal_error(std::string("cannot create: ") + std::strerror(errno)).file(path);
-  size_t done = 0;
-  while (done < content.size()) {
-    ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      int err = errno;
-      ::close(fd);
-      throw internal_error(std::string("write failed: ") + std::strerror(err)).file(path);
-    }
-    done += size_t(n);
-  }
-  int rc = ::fsync(fd);
-  ::close(fd);
-  if (rc != 0) throw internal_error("fsync failed").file(path);
+  FileWriter out(path);
+  out.write(content);
+  out.sync();
+  out.close();
 }
 
 // A manifest path must stay inside the checkpoint directory.

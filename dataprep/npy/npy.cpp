@@ -2,10 +2,10 @@
 #include "dataprep/npy/npy.h"
 
 #include <cstring>
-#include <fstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_writer.h"
 #include "dataprep/npy/npy_header.h"
 
 namespace mg {
@@ -71,11 +71,10 @@ void write_npy(const std::string& path, const std::string& dtype, const void* da
   const std::string header = npy_detail::format_header(dtype, shape);
   const size_t bytes = size_t(element_count(shape)) * item_size;
   write_atomically(path, [&](const std::string& tmp) {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(header.data(), std::streamsize(header.size()));
-    if (bytes) f.write(static_cast<const char*>(data), std::streamsize(bytes));
+    FileWriter f(tmp);
+    f.write(header);
+    f.write(data, bytes);
     f.close();
-    if (!f) throw bad_input("cannot write " + tmp).file(path).hint("disk full or not writable?");
   });
 }
 

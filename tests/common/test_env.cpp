@@ -1,5 +1,7 @@
 #include "tests/common/test_env.h"
 
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -60,6 +62,47 @@ CommandResult run_command(const std::string& cmd) {
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
   else if (WIFSIGNALED(status)) r.exit_code = 128 + WTERMSIG(status);
   return r;
+}
+
+CommandResult run_command_with_file_limit(const std::string& cmd, int64_t max_file_bytes) {
+  CommandResult r;
+  int out[2];
+  if (::pipe(out) != 0) return r;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(out[1], 1);
+    ::dup2(out[1], 2);
+    ::close(out[0]);
+    ::close(out[1]);
+    ::signal(SIGXFSZ, SIG_IGN);  // inherited across exec
+    rlimit rl{rlim_t(max_file_bytes), RLIM_INFINITY};
+    ::setrlimit(RLIMIT_FSIZE, &rl);
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  char buf[4096];
+  for (ssize_t n; (n = ::read(out[0], buf, sizeof buf)) > 0;) r.output.append(buf, size_t(n));
+  ::close(out[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status)) r.exit_code = 128 + WTERMSIG(status);
+  return r;
+}
+
+std::vector<std::string> partial_leftovers(const std::string& path) {
+  const fs::path p(path);
+  const std::string prefix = p.filename().string() + ".";
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (auto it = fs::directory_iterator(p.parent_path().empty() ? "." : p.parent_path(), ec);
+       !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) == 0 && name.size() > 8 && name.compare(name.size() - 8, 8, ".partial") == 0)
+      out.push_back(it->path().string());
+  }
+  return out;
 }
 
 std::string python_exe() {

@@ -3,7 +3,9 @@
 // running a command (the CLI, mpirun, or a python3 oracle) with its output captured.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace mg::test {
 
@@ -29,12 +31,20 @@ class TempDir {
   std::string path_;
 };
 
+// The temporary siblings of `path` that atomic writers left behind
+// (`<name>.<host>-<pid>-<n>.partial`, see core/atomic_file.h); empty when none.
+std::vector<std::string> partial_leftovers(const std::string& path);
+
 struct CommandResult {
   int exit_code = -1;     // the process's exit status, or 128+signal
   std::string output;     // stdout and stderr together
 };
 // Runs `cmd` through /bin/sh with stderr merged into stdout.
 CommandResult run_command(const std::string& cmd);
+// run_command with the file-size limit (RLIMIT_FSIZE, soft) at `max_file_bytes` and
+// SIGXFSZ ignored: a write past the limit fails with EFBIG, which stands in for a full
+// disk without root or a dedicated file system.
+CommandResult run_command_with_file_limit(const std::string& cmd, int64_t max_file_bytes);
 // The oracle interpreter: Debian's /usr/bin/python3 (where python3-numpy, -h5py, -torch,
 // -scipy are installed), not whatever `python3` is first on PATH; MOTIONGPT_PYTHON
 // overrides.

@@ -40,7 +40,7 @@ TEST(MotionsFile, RoundTrip) {
   test::TempDir dir("motions");
   MotionsFile m = small_file();
   write_motions(dir / "motions.h5", m);
-  EXPECT_FALSE(fs::exists(dir / "motions.h5.partial"));
+  EXPECT_TRUE(test::partial_leftovers(dir / "motions.h5").empty());
   MotionsFile r = read_motions(dir / "motions.h5");
   EXPECT_EQ(r.dataset, "synthetic");
   EXPECT_EQ(r.joints, 22);
@@ -67,7 +67,7 @@ TEST(MotionsFile, InconsistentWriteLeavesNoFile) {
   m.offsets = {0, 3, 6};  // one row more than the features hold
   EXPECT_THROW(write_motions(dir / "motions.h5", m), Error);
   EXPECT_FALSE(fs::exists(dir / "motions.h5"));
-  EXPECT_FALSE(fs::exists(dir / "motions.h5.partial"));
+  EXPECT_TRUE(test::partial_leftovers(dir / "motions.h5").empty());
 }
 
 // Writes small_file() through H5File with one change made by `edit` (a damaged file).

@@ -72,7 +72,7 @@ TEST(NpyWriter, LayoutAndRoundTrip) {
   EXPECT_EQ(c.data, (std::vector<double>{-5.0, double(int64_t(1) << 40)}));
   write_npy_f32(dir / "empty.npy", nullptr, {0, 263});
   EXPECT_EQ(read_npy(dir / "empty.npy").size(), 0);
-  EXPECT_FALSE(std::filesystem::exists(partial_path(dir / "a.npy")));
+  EXPECT_TRUE(test::partial_leftovers(dir / "a.npy").empty());
 }
 
 TEST(NpyWriter, NumpyReadsWhatWeWrite) {
@@ -101,7 +101,7 @@ TEST(NpyWriter, FailedWriteLeavesNothing) {
   std::filesystem::create_directories(dir / "x.npy/inside");
   float v = 1;
   EXPECT_THROW(write_npy_f32(dir / "x.npy", &v, {1}), Error);
-  EXPECT_FALSE(std::filesystem::exists(partial_path(dir / "x.npy")));
+  EXPECT_TRUE(test::partial_leftovers(dir / "x.npy").empty());
   EXPECT_TRUE(std::filesystem::is_directory(dir / "x.npy/inside"));
 }
 

@@ -35,7 +35,7 @@ struct BadLayout {
     std::string e = test::prepare_error(o, out);
     EXPECT_FALSE(e.empty()) << "prepare succeeded";
     EXPECT_FALSE(fs::exists(out)) << "a motions.h5 was written";
-    EXPECT_FALSE(fs::exists(out + ".partial"));
+    EXPECT_TRUE(test::partial_leftovers(out).empty());
     return e;
   }
   PrepareOptions opts(const std::string& input = "joints") const { return test::layout_options(root, input); }

@@ -1,5 +1,6 @@
 #include "trainer/finetune/metrics_log.h"
 
+#include <cerrno>
 #include <filesystem>
 #include <sstream>
 
@@ -52,9 +53,10 @@ MetricsLog::~MetricsLog() {
 void MetricsLog::append(const MetricsRow& r) {
   char val[32] = "";
   if (r.val_loss) std::snprintf(val, sizeof val, "%.9g", *r.val_loss);
-  std::fprintf(file_, "%lld,%.9g,%s,%.9g,%.9g,%.1f,%.3f,%.4f,%.5f\n", static_cast<long long>(r.step),
-               r.loss, val, r.lr, r.grad_norm, r.tokens_per_s, r.elapsed_s, r.step_s, r.allreduce_s);
-  std::fflush(file_);
+  const int n = std::fprintf(file_, "%lld,%.9g,%s,%.9g,%.9g,%.1f,%.3f,%.4f,%.5f\n",
+                             static_cast<long long>(r.step), r.loss, val, r.lr, r.grad_norm,
+                             r.tokens_per_s, r.elapsed_s, r.step_s, r.allreduce_s);
+  if (n < 0 || std::fflush(file_) != 0) throw io_error("cannot append a row", path_, errno);
 }
 
 }  // namespace mg

@@ -124,15 +124,13 @@ MetricsCsv::MetricsCsv(const std::string& path, int64_t keep_through_step) {
     }
   }
   write_file_atomically(path, kept);
-  out_.open(path, std::ios::app);
-  if (!out_) throw bad_input("cannot append to metrics file").file(path);
+  out_ = std::make_unique<FileWriter>(path, FileWriter::Mode::Append);
 }
 
 void MetricsCsv::row(const std::vector<std::string>& values) {
   std::string line;
   for (size_t i = 0; i < values.size(); ++i) line += (i ? "," : "") + values[i];
-  out_ << line << "\n";
-  out_.flush();
+  out_->write(line + "\n");
 }
 
 }  // namespace mg

@@ -5,10 +5,11 @@
 #include <torch/torch.h>
 
 #include <cstdint>
-#include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/file_writer.h"
 #include "trainer/vqvae/vqvae_model.h"
 
 namespace mg {
@@ -63,7 +64,7 @@ class MetricsCsv {
   void row(const std::vector<std::string>& values);
 
  private:
-  std::ofstream out_;
+  std::unique_ptr<FileWriter> out_;  // appends; a failed write is an io_error (exit 2)
 };
 
 }  // namespace mg
