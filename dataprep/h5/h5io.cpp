@@ -2,12 +2,17 @@
 // h5io_datasets.cpp.
 #include "dataprep/h5/h5io.h"
 
+#include <sys/mman.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <exception>
 
 #include "core/strings.h"
+#include "core/utf8.h"
 
 namespace mg {
 
@@ -39,7 +44,14 @@ bool H5Handle::reset() {
   return rc >= 0;
 }
 
-void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void silence_hdf5_errors() {
+  static const bool no_shutdown_at_exit = [] {
+    H5dont_atexit();  // effective only before the library's first use: hence here
+    return true;
+  }();
+  (void)no_shutdown_at_exit;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 namespace {
 herr_t keep_innermost(unsigned, const H5E_error2_t* e, void* out) {
@@ -60,10 +72,19 @@ Error H5File::error(const std::string& field, const std::string& message) const 
   return bad_input(message).file(display_).field(field);
 }
 
-// Message for a failed HDF5 call: what we tried plus HDF5's own reason.
-static std::string with_reason(const std::string& what) {
-  std::string reason = hdf5_error_reason();
-  return reason.empty() ? what : what + " (HDF5: " + reason + ")";
+Error hdf5_failure(const std::string& file, const std::string& field, const std::string& what) {
+  const std::string reason = hdf5_error_reason();
+  // The sec2 driver reports a failed system call as "..., errno = 28, error message = ...".
+  const size_t at = reason.find("errno = ");
+  const int err = at == std::string::npos ? 0 : std::atoi(reason.c_str() + at + 8);
+  Error e = err > 0 ? io_error(what, file, err)
+                    : bad_input(reason.empty() ? what : what + " (HDF5: " + reason + ")").file(file);
+  if (!field.empty()) e.field(field);
+  return e;
+}
+
+Error H5File::failure(const std::string& field, const std::string& what) const {
+  return hdf5_failure(display_, field, what);
 }
 
 // ---------------------------------------------------------------- files
@@ -81,8 +102,8 @@ H5File H5File::create(const std::string& path, const std::string& display) {
   H5Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
   H5Pset_obj_track_times(fcpl.get(), 0);  // the root group too
   hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
-  if (id < 0) throw bad_input(with_reason("cannot create HDF5 file")).file(name);
-  return H5File(H5Handle(id), name);
+  if (id < 0) throw hdf5_failure(name, "", "cannot create HDF5 file");
+  return H5File(H5Handle(id), name, true);
 }
 
 H5File H5File::open(const std::string& path, const std::string& display) {
@@ -93,15 +114,28 @@ H5File H5File::open(const std::string& path, const std::string& display) {
     throw bad_input("no such file").file(path).hint("run the stage that writes it first");
   H5Handle fapl = strong_close_fapl();
   hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get());
-  if (id < 0) throw bad_input(with_reason("not a readable HDF5 file")).file(path);
-  return H5File(H5Handle(id), name);
+  if (id < 0) throw hdf5_failure(path, "", "not a readable HDF5 file");
+  return H5File(H5Handle(id), name, false);
+}
+
+H5File::~H5File() {
+  if (!writable_ || !file_.valid() || std::uncaught_exceptions() == 0) return;
+  silence_hdf5_errors();
+  void* handle = nullptr;
+  if (H5Fget_vfd_handle(file_.get(), H5P_DEFAULT, &handle) < 0 || !handle) return;
+  const int sink = ::memfd_create("mg-h5-discarded", MFD_CLOEXEC);
+  if (sink < 0) return;
+  ::dup2(sink, *static_cast<int*>(handle));  // the real file's descriptor closes here
+  ::close(sink);
+  file_.reset();
+  H5Eclear2(H5E_DEFAULT);
 }
 
 void H5File::close() {
   silence_hdf5_errors();
   if (!file_.valid()) return;
   if (H5Fflush(file_.get(), H5F_SCOPE_LOCAL) < 0 || !file_.reset())
-    throw bad_input(with_reason("cannot flush/close HDF5 file")).file(display_);
+    throw hdf5_failure(display_, "", "cannot flush/close HDF5 file");
 }
 
 // ---------------------------------------------------------------- structure
@@ -130,7 +164,7 @@ void H5File::create_group(const std::string& path) {
   H5Handle gcpl(H5Pcreate(H5P_GROUP_CREATE));
   H5Pset_obj_track_times(gcpl.get(), 0);  // no timestamps: same input, same bytes
   H5Handle g(H5Gcreate2(file_.get(), path.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT));
-  if (!g.valid()) throw error(path, with_reason("cannot create group"));
+  if (!g.valid()) throw failure(path, "cannot create group");
 }
 
 void H5File::ensure_parents(const std::string& path) {
@@ -152,7 +186,7 @@ std::vector<std::string> H5File::list(const std::string& group) const {
   std::vector<std::string> names;
   hsize_t idx = 0;
   if (H5Literate(g.get(), H5_INDEX_NAME, H5_ITER_INC, &idx, collect_name, &names) < 0)
-    throw error(group, with_reason("cannot list group"));
+    throw failure(group, "cannot list group");
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -160,14 +194,14 @@ std::vector<std::string> H5File::list(const std::string& group) const {
 H5Handle H5File::open_object(const std::string& object) const {
   if (!exists(object)) throw error(object, "missing").hint("the file is incomplete or of another kind");
   H5Handle o(H5Oopen(file_.get(), object.c_str(), H5P_DEFAULT));
-  if (!o.valid()) throw error(object, with_reason("cannot open object"));
+  if (!o.valid()) throw failure(object, "cannot open object");
   return o;
 }
 
 H5Handle H5File::open_dataset(const std::string& dataset) const {
   if (!exists(dataset)) throw error(dataset, "missing dataset").hint("the file is incomplete or of another kind");
   H5Handle d(H5Dopen2(file_.get(), dataset.c_str(), H5P_DEFAULT));
-  if (!d.valid()) throw error(dataset, with_reason("not a dataset"));
+  if (!d.valid()) throw failure(dataset, "not a dataset");
   return d;
 }
 
@@ -176,7 +210,7 @@ std::vector<int64_t> H5File::shape(const std::string& dataset) const {
   H5Handle d = open_dataset(dataset);
   H5Handle space(H5Dget_space(d.get()));
   int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank < 0) throw error(dataset, with_reason("cannot read the dataspace"));
+  if (rank < 0) throw failure(dataset, "cannot read the dataspace");
   std::vector<hsize_t> dims(size_t(rank), 0);
   H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
   return std::vector<int64_t>(dims.begin(), dims.end());
@@ -196,7 +230,7 @@ void H5File::write_attr(const std::string& object, const std::string& name, hid_
   H5Handle space(H5Screate(H5S_SCALAR));
   H5Handle a(H5Acreate2(o.get(), name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT));
   if (!a.valid() || H5Awrite(a.get(), type, value) < 0)
-    throw error(attr_field(object, name), with_reason("cannot write attribute"));
+    throw failure(attr_field(object, name), "cannot write attribute");
 }
 
 static H5Handle utf8_vlen_string_type() {
@@ -207,6 +241,8 @@ static H5Handle utf8_vlen_string_type() {
 }
 
 void H5File::set_attr(const std::string& object, const std::string& name, const std::string& value) {
+  if (!is_valid_utf8(value))  // h5py could not read the file otherwise
+    throw error(attr_field(object, name), "not valid UTF-8: \"" + escape_invalid_utf8(value) + "\"");
   H5Handle t = utf8_vlen_string_type();
   const char* p = value.c_str();
   write_attr(object, name, t.get(), &p);
@@ -233,7 +269,7 @@ H5Handle H5File::open_attr(const std::string& object, const std::string& name) c
   if (H5Aexists(o.get(), name.c_str()) <= 0)
     throw error(attr_field(object, name), "missing attribute").hint("the file is incomplete or of another kind");
   H5Handle a(H5Aopen(o.get(), name.c_str(), H5P_DEFAULT));
-  if (!a.valid()) throw error(attr_field(object, name), with_reason("cannot open attribute"));
+  if (!a.valid()) throw failure(attr_field(object, name), "cannot open attribute");
   return a;
 }
 
@@ -247,14 +283,14 @@ std::string H5File::attr_string(const std::string& object, const std::string& na
     H5Tset_size(mtype.get(), H5T_VARIABLE);
     H5Tset_cset(mtype.get(), H5Tget_cset(ftype.get()));
     char* p = nullptr;
-    if (H5Aread(a.get(), mtype.get(), &p) < 0) throw error(field, with_reason("cannot read attribute"));
+    if (H5Aread(a.get(), mtype.get(), &p) < 0) throw failure(field, "cannot read attribute");
     std::string s = p ? p : "";
     H5free_memory(p);
     return s;
   }
   // Fixed-length string (e.g. numpy bytes written by h5py): strip the NUL padding.
   std::string buf(H5Tget_size(ftype.get()), '\0');
-  if (H5Aread(a.get(), ftype.get(), buf.data()) < 0) throw error(field, with_reason("cannot read attribute"));
+  if (H5Aread(a.get(), ftype.get(), buf.data()) < 0) throw failure(field, "cannot read attribute");
   buf.resize(strnlen(buf.data(), buf.size()));
   return buf;
 }
@@ -266,7 +302,7 @@ int64_t H5File::attr_int(const std::string& object, const std::string& name) con
     throw error(attr_field(object, name), "expected an integer attribute");
   int64_t v = 0;
   if (H5Aread(a.get(), H5T_NATIVE_INT64, &v) < 0)
-    throw error(attr_field(object, name), with_reason("cannot read attribute"));
+    throw failure(attr_field(object, name), "cannot read attribute");
   return v;
 }
 
@@ -278,7 +314,7 @@ double H5File::attr_double(const std::string& object, const std::string& name) c
     throw error(attr_field(object, name), "expected a numeric attribute");
   double v = 0;
   if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) < 0)
-    throw error(attr_field(object, name), with_reason("cannot read attribute"));
+    throw failure(attr_field(object, name), "cannot read attribute");
   return v;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // A small RAII layer over the HDF5 C API for the project's files (motions.h5, codes.h5,
 // instructions.h5). It does four things the raw API does not:
-//   - owns every hid_t (closed in destructors, files with H5F_CLOSE_STRONG);
+//   - owns every hid_t (closed in destructors, files with H5F_CLOSE_STRONG), on error
+//     paths too: see ~H5File for a writer abandoned on a full disk;
 //   - silences HDF5's default error printing to stderr and turns every failure into an
 //     mg::Error (BadInput) naming the file and the dataset, with HDF5's innermost reason;
 //   - writes portable little-endian types (h5py / h5dump read them as numpy dtypes),
@@ -58,11 +59,17 @@ struct H5WriteOptions {
 
 // Turns off HDF5's automatic error printing for the calling thread (the thread-safe
 // library keeps this setting per thread). Every H5File method calls it; call it yourself
-// before using the raw C API on another thread.
+// before using the raw C API on another thread. The first call also tells HDF5 not to
+// shut itself down at exit (H5dont_atexit), see ~H5File.
 void silence_hdf5_errors();
 // The innermost description on the calling thread's HDF5 error stack ("file signature
 // not found"), then clears the stack. Empty when HDF5 recorded nothing.
 std::string hdf5_error_reason();
+// The mg::Error for a failed HDF5 call on `file` (its display name) and `field`: what
+// was tried and HDF5's innermost reason. When that reason is a failed system call (a
+// full disk, a file-size limit), it is that call's io_error: exit 2, the same message
+// and hint as any other write in any stage.
+Error hdf5_failure(const std::string& file, const std::string& field, const std::string& what);
 
 class H5File {
  public:
@@ -74,8 +81,15 @@ class H5File {
 
   H5File(H5File&&) = default;
   H5File& operator=(H5File&&) = default;
+  // Closes silently; call close() on the writing path. A file being written that is
+  // destroyed by an exception (a failed write: the disk is full) is being discarded:
+  // its last flush goes to an anonymous memory file instead of the disk, so that the
+  // close succeeds. (HDF5 1.10 frees a file whose close fails but keeps its id, and
+  // its shutdown at exit then crashes on it; where even the memory file cannot take
+  // the flush (a file-size rlimit), HDF5's shutdown at exit is off: the process ends
+  // cleanly, the operating system closes the rest.)
+  ~H5File();
   // Flushes and closes; throws mg::Error when HDF5 fails to flush (disk full ...).
-  // The destructor closes silently; call close() on the writing path.
   void close();
 
   const std::string& display() const { return display_; }
@@ -112,7 +126,8 @@ class H5File {
   template <typename T>
   std::vector<T> read_rows(const std::string& dataset, int64_t begin, int64_t count) const;
 
-  // ---- vlen UTF-8 string datasets (1-D)
+  // ---- vlen UTF-8 string datasets (1-D); a value (or string attribute) that is not
+  // valid UTF-8 is an mg::Error naming the dataset and row: h5py could not read it
   void write_strings(const std::string& dataset, const std::vector<std::string>& values,
                      const H5WriteOptions& opts = {});
   std::vector<std::string> read_strings(const std::string& dataset, int64_t expected_rows = -1,
@@ -137,9 +152,12 @@ class H5File {
   // An mg::Error (BadInput) naming this file and `field` (dataset or attribute), for
   // the callers' own checks: throw f.error("/offsets", "not monotone").row(7);
   Error error(const std::string& field, const std::string& message) const;
+  // hdf5_failure for this file: after an HDF5 call on `field` failed.
+  Error failure(const std::string& field, const std::string& what) const;
 
  private:
-  H5File(H5Handle file, std::string display) : file_(std::move(file)), display_(std::move(display)) {}
+  H5File(H5Handle file, std::string display, bool writable)
+      : file_(std::move(file)), display_(std::move(display)), writable_(writable) {}
   H5Handle open_dataset(const std::string& dataset) const;
   H5Handle open_object(const std::string& object) const;
   H5Handle open_attr(const std::string& object, const std::string& name) const;
@@ -152,6 +170,7 @@ class H5File {
 
   H5Handle file_;
   std::string display_;
+  bool writable_ = false;
 };
 
 }  // namespace mg

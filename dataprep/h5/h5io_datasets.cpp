@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "core/utf8.h"
 #include "dataprep/h5/h5io.h"
 
 namespace mg {
@@ -40,11 +41,6 @@ template <> struct H5Types<uint8_t> {
   static hid_t file() { return H5T_STD_U8LE; }
   static constexpr bool is_float = false;
 };
-
-std::string with_reason(const std::string& what) {
-  std::string reason = hdf5_error_reason();
-  return reason.empty() ? what : what + " (HDF5: " + reason + ")";
-}
 
 int64_t product(const std::vector<int64_t>& shape) {
   return std::accumulate(shape.begin(), shape.end(), int64_t(1), std::multiplies<int64_t>());
@@ -94,10 +90,10 @@ void H5File::write_raw(const std::string& dataset, const void* data, hid_t file_
   H5Handle dcpl = creation_plist(dims, H5Tget_size(file_type), opts);
   H5Handle d(H5Dcreate2(file_.get(), dataset.c_str(), file_type, space.get(), H5P_DEFAULT,
                         dcpl.get(), H5P_DEFAULT));
-  if (!d.valid()) throw error(dataset, with_reason("cannot create dataset"));
+  if (!d.valid()) throw failure(dataset, "cannot create dataset");
   if (product(shape) == 0) return;  // nothing to write; HDF5 wants a buffer otherwise
   if (H5Dwrite(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    throw error(dataset, with_reason("cannot write dataset"));
+    throw failure(dataset, "cannot write dataset");
 }
 
 template <typename T>
@@ -139,7 +135,7 @@ void H5File::read_raw(const std::string& dataset, void* out, hid_t mem_type, boo
     for (hsize_t x : dims) n *= int64_t(x);
     if (n == 0) return;
     if (H5Dread(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
-      throw error(dataset, with_reason("cannot read dataset"));
+      throw failure(dataset, "cannot read dataset");
     return;
   }
   if (rank < 1 || begin < 0 || begin + count > int64_t(dims[0]))
@@ -152,7 +148,7 @@ void H5File::read_raw(const std::string& dataset, void* out, hid_t mem_type, boo
   H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, extent.data(), nullptr);
   H5Handle mspace(H5Screate_simple(int(extent.size()), extent.data(), nullptr));
   if (H5Dread(d.get(), mem_type, mspace.get(), fspace.get(), H5P_DEFAULT, out) < 0)
-    throw error(dataset, with_reason("cannot read dataset rows"));
+    throw failure(dataset, "cannot read dataset rows");
 }
 
 template <typename T>
@@ -208,6 +204,9 @@ void H5File::write_strings(const std::string& dataset, const std::vector<std::st
                            const H5WriteOptions& opts) {
   silence_hdf5_errors();
   if (exists(dataset)) throw internal_error("h5: dataset written twice: " + dataset);
+  for (size_t i = 0; i < values.size(); ++i)  // h5py could not read the file otherwise
+    if (!is_valid_utf8(values[i]))
+      throw error(dataset, "not valid UTF-8: \"" + escape_invalid_utf8(values[i]) + "\"").row(int64_t(i));
   ensure_parents(dataset);
   H5Handle type(H5Tcopy(H5T_C_S1));
   H5Tset_size(type.get(), H5T_VARIABLE);
@@ -217,12 +216,12 @@ void H5File::write_strings(const std::string& dataset, const std::vector<std::st
   H5Handle dcpl = creation_plist(dims, sizeof(char*), opts);
   H5Handle d(H5Dcreate2(file_.get(), dataset.c_str(), type.get(), space.get(), H5P_DEFAULT,
                         dcpl.get(), H5P_DEFAULT));
-  if (!d.valid()) throw error(dataset, with_reason("cannot create dataset"));
+  if (!d.valid()) throw failure(dataset, "cannot create dataset");
   if (values.empty()) return;
   std::vector<const char*> ptrs(values.size());
   for (size_t i = 0; i < values.size(); ++i) ptrs[i] = values[i].c_str();
   if (H5Dwrite(d.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
-    throw error(dataset, with_reason("cannot write dataset"));
+    throw failure(dataset, "cannot write dataset");
 }
 
 std::vector<std::string> H5File::read_strings(const std::string& dataset, int64_t expected_rows,
@@ -243,7 +242,7 @@ std::vector<std::string> H5File::read_strings(const std::string& dataset, int64_
   H5Tset_cset(mtype.get(), H5Tget_cset(ftype.get()));  // HDF5 won't convert between csets
   std::vector<char*> ptrs(out.size(), nullptr);
   if (H5Dread(d.get(), mtype.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
-    throw error(dataset, with_reason("cannot read dataset"));
+    throw failure(dataset, "cannot read dataset");
   for (size_t i = 0; i < out.size(); ++i) out[i] = ptrs[i] ? ptrs[i] : "";
   H5Handle space(H5Dget_space(d.get()));
   H5Dvlen_reclaim(mtype.get(), space.get(), H5P_DEFAULT, ptrs.data());

@@ -11,5 +11,5 @@ mg_test(test_trainer_finetune LABELS unit DEPS mg_trainer_finetune mg_test_tiny_
 mg_use_torch(test_trainer_finetune)
 
 mg_test(test_trainer_finetune_runs LABELS mpi TIMEOUT 300 DEPS mg_test_tiny_finetune mg_checkpoints_store
-        SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_finetune_runs.cpp)
+        SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_finetune_runs.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_finetune_disk_full.cpp)
 add_dependencies(test_trainer_finetune_runs motiongpt)
