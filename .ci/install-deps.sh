@@ -8,6 +8,7 @@ packages=(
   libtorch-dev libopenblas0-pthread
   libopenmpi-dev openmpi-bin
   libhdf5-dev hdf5-tools
+  libssl-dev
   libspdlog-dev libyaml-cpp-dev
   libsentencepiece-dev
   libgtest-dev

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/file_digest_cache.h"
 #include "core/sha256.h"
 
 namespace mg {
@@ -16,7 +17,9 @@ std::string hash_input_path(const std::string& path) {
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
       if (!it->is_regular_file(ec)) continue;
       auto mtime = fs::last_write_time(it->path(), ec).time_since_epoch().count();
-      rows.push_back(fs::relative(it->path(), path).string() + "\t" +
+      // lexically: the iterator's paths lie under `path` (fs::relative would resolve
+      // every component of every entry again).
+      rows.push_back(it->path().lexically_relative(path).string() + "\t" +
                      std::to_string(it->file_size(ec)) + "\t" + std::to_string(mtime));
     }
     std::sort(rows.begin(), rows.end());
@@ -25,7 +28,7 @@ std::string hash_input_path(const std::string& path) {
     return "dir:" + h.hex();
   }
   if (!fs::exists(path, ec)) return "missing";
-  return sha256_file(path);
+  return cached_sha256_file(path);
 }
 
 std::map<std::string, std::string> hash_input_paths(const std::vector<std::string>& paths) {

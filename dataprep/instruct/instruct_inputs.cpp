@@ -4,7 +4,7 @@
 #include <set>
 
 #include "core/error.h"
-#include "core/sha256.h"
+#include "core/file_digest_cache.h"
 #include "dataprep/instruct/instruction_builder.h"
 #include "dataprep/instruct/prompt_template.h"
 
@@ -43,8 +43,8 @@ InstructInputs load_instruct_inputs(const InstructOptions& o, const InstructPath
   parse_task_list(o.tasks);  // fail on a bad task list before reading anything big
   InstructInputs in;
   in.codes = read_codes(paths.codes);
-  in.codes_sha256 = sha256_file(paths.codes);
-  in.motions_sha256 = sha256_file(paths.motions);
+  in.codes_sha256 = cached_sha256_file(paths.codes);
+  in.motions_sha256 = cached_sha256_file(paths.motions);
   check_hash_link(in, paths);
   in.captions = read_motion_captions(paths.motions);
   check_splits(in, o, paths);

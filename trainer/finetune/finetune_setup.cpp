@@ -6,6 +6,7 @@
 
 #include "checkpoints/store/checkpoint_store.h"
 #include "core/error.h"
+#include "core/file_digest_cache.h"
 #include "core/sha256.h"
 #include "trainer/finetune/sampler.h"
 #include "trainer/llama/llama_model.h"
@@ -23,7 +24,7 @@ void require_file(const std::string& path, const std::string& field, const std::
 // The instructions must come from the base model's tokenizer: same file hash, and
 // every token id inside the model's vocabulary.
 void check_tokenizer(const FinetuneJob& job, const InstructionsFile& header, const LlamaConfig& c) {
-  const std::string sha = sha256_file(job.tokenizer_path);
+  const std::string sha = cached_sha256_file(job.tokenizer_path);
   if (header.tokenizer_sha256 != sha)
     throw bad_input("made with a different tokenizer than the base model's (" +
                     header.tokenizer_sha256.substr(0, 12) + " vs " + job.tokenizer_path + " " +

@@ -11,6 +11,7 @@
 #include "checkpoints/safetensors/safetensors.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/file_digest_cache.h"
 #include "core/sha256.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
@@ -144,8 +145,8 @@ TokenizeReport run_tokenize(const TokenizeJob& job) {
   CodesFile out = assemble(m, windows, codes);
   out.codebook_size = job.model.nb_code;
   out.downsample = ds;
-  out.vqvae_sha256 = sha256_file(job.weights_path);
-  out.motions_sha256 = sha256_file(job.motions_path);
+  out.vqvae_sha256 = cached_sha256_file(job.weights_path);
+  out.motions_sha256 = cached_sha256_file(job.motions_path);
   out.config_yaml = job.config_yaml;
   write_codes(job.output_path, out);
   r.sequences = out.sequences();

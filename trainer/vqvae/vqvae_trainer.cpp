@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/file_digest_cache.h"
 #include "core/sha256.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/motion/recovery.h"
@@ -43,7 +44,7 @@ TrainData load_data(const VqvaeTrainJob& job) {
                     std::to_string(ds) + " frames per code").field("vqvae.train.window");
   TrainData d;
   d.m = read_motions(job.motions_path);
-  d.sha256 = sha256_file(job.motions_path);
+  d.sha256 = cached_sha256_file(job.motions_path);
   check_stats(d.m.mean, d.m.std, d.m.feature_dim, job.motions_path);
   normalize_rows(d.m.features.data(), d.m.offsets.back(), d.m.feature_dim, d.m.mean, d.m.std);
   for (int32_t c : d.m.splits.at("train"))
