@@ -48,6 +48,15 @@ Config parse_config(const std::string& yaml_text, const std::string& source,
 // Resolved YAML of the whole config, or of one section ("vqvae") when given.
 std::string dump_config(const Config& c, const std::string& section = "");
 
+// The result-deciding config text of `sections`: their resolved YAML, each in the form
+// dump_config(c, section) gives, with every key of `excluded_keys` ("vqvae.train.log_every",
+// or a whole sub-section such as "vqvae.train") shown at its default value. Options that
+// cannot change a result (how often it is logged or saved, how it is launched) are
+// excluded, so changing them leaves the text, and a fingerprint made of it, as it was.
+// An excluded key outside `sections` or not in the config is an internal error (a typo).
+std::string result_config_text(const Config& c, const std::vector<std::string>& sections,
+                               const std::vector<std::string>& excluded_keys);
+
 // The text of configs/demo.yaml, compiled into the binary.
 const std::string& embedded_demo_config();
 

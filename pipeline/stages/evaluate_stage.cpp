@@ -18,6 +18,7 @@ Stage make_evaluate_stage() {
       "prompt of the same caption) and writes <work_dir>/<evaluate.output>/report.{md,json}.";
   s.in_pipeline = true;
   s.sections = {"model", "generate", "vqvae", "instruct", "evaluate"};
+  s.excluded_keys = {"vqvae.dir", "vqvae.train"};  // they act through the weights, an input
   s.inputs = [](const Config& c) {
     auto in = generate_inputs(c);
     if (!c.evaluate.evaluator.empty()) in.push_back(c.in_work_dir(c.evaluate.evaluator));

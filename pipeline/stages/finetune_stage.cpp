@@ -12,8 +12,8 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_digest_cache.h"
 #include "core/log.h"
-#include "core/sha256.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/finetune/finetune.h"
@@ -30,28 +30,26 @@ std::string tokenizer_of(const Config& c) {
   return c.model.tokenizer.empty() ? model_dir_of(c) + "/tokenizer.model" : c.in_work_dir(c.model.tokenizer);
 }
 
-// The settings that decide the trained weights: model, lora, the finetune fields that
-// change the result (not where it is written, how often it is logged or saved, or how
-// it is launched), the seed and the training data's hash.
+// The finetune options that cannot change the trained weights: where they are written,
+// how often the run logs, validates or saves, how it resumes and how it is launched.
+const std::vector<std::string>& finetune_excluded_keys() {
+  static const std::vector<std::string> keys = {
+      "finetune.output",    "finetune.ranks",       "finetune.mpirun",
+      "finetune.val_every", "finetune.val_examples", "finetune.log_every",
+      "finetune.checkpoint_every", "finetune.keep_last", "finetune.resume",
+      "finetune.allow_resume_mismatch"};
+  return keys;
+}
+
+// What a checkpoint must have been trained with to be resumed: the result-deciding
+// model, lora and finetune settings, the seed and the training data's hash.
 std::string result_fingerprint(const Config& c, const std::string& instructions) {
-  Config copy = c;
-  FinetuneOptions& f = copy.finetune;
-  const FinetuneOptions defaults;
-  f.output = defaults.output;
-  f.ranks = defaults.ranks;
-  f.mpirun = defaults.mpirun;
-  f.val_every = defaults.val_every;
-  f.val_examples = defaults.val_examples;
-  f.log_every = defaults.log_every;
-  f.checkpoint_every = defaults.checkpoint_every;
-  f.keep_last = defaults.keep_last;
-  f.resume = defaults.resume;
-  f.allow_resume_mismatch = defaults.allow_resume_mismatch;
-  if (f.schedule != "cosine") f.steps = defaults.steps;  // extending a constant schedule is fine
-  std::string text = dump_config(copy, "model") + dump_config(copy, "lora") + dump_config(copy, "finetune");
+  std::vector<std::string> excluded = finetune_excluded_keys();
+  if (c.finetune.schedule != "cosine") excluded.push_back("finetune.steps");  // extending a constant schedule is fine
+  std::string text = result_config_text(c, {"model", "lora", "finetune"}, excluded);
   text += "seed: " + std::to_string(c.run.seed) + "\n";
   if (std::filesystem::is_regular_file(instructions))
-    text += "instructions_sha256: " + sha256_file(instructions) + "\n";
+    text += "instructions_sha256: " + cached_sha256_file(instructions) + "\n";
   return text;
 }
 
@@ -146,6 +144,7 @@ Stage make_finetune_stage() {
       "checkpoint; a damaged one is skipped with a warning.";
   s.in_pipeline = true;
   s.sections = {"model", "lora", "finetune"};
+  s.excluded_keys = finetune_excluded_keys();
   s.flags = {{"resume", "auto | never | a checkpoint directory (default: finetune.resume)", true, ""},
              {"allow-resume-mismatch", "resume even if the world size or the config differ", false, ""}};
   s.inputs = [](const Config& c) {

@@ -38,6 +38,7 @@ Stage make_generate_stage() {
       "codes, name). Samples go to <work_dir>/<generate.output>/<name>/.";
   s.in_pipeline = true;
   s.sections = {"model", "generate", "vqvae", "instruct"};
+  s.excluded_keys = {"vqvae.dir", "vqvae.train"};  // they act through the weights, an input
   s.flags = {{"text", "motion description", true, ""},
              {"task", "t2m | init | last | key | inbetween", true, "t2m"},
              {"codes", "condition codes, e.g. 12,40,301", true, ""},

@@ -18,6 +18,7 @@ Stage make_prepare_stage() {
       "any other bad input stops with exit code 2 and writes nothing.";
   s.in_pipeline = true;
   s.sections = {"data"};
+  s.excluded_keys = {"data.threads"};  // the same bytes for any thread count
   s.inputs = [](const Config& c) { return prepare_inputs(c.data); };
   s.outputs = [](const Config& c) { return std::vector<std::string>{c.in_work_dir(c.data.output)}; };
   s.run = [](const Config& c, const StageArgs&) {

@@ -2,12 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_digest_cache.h"
 #include "core/input_hash.h"
 #include "core/json.h"
 #include "core/sha256.h"
@@ -15,6 +15,25 @@
 namespace mg {
 namespace fs = std::filesystem;
 
+namespace {
+
+constexpr int64_t kStampVersion = 2;
+
+// The state of an output as a stamp records it: a file's size, modification time and
+// inode (a rewrite, a truncation or a replacement changes one); a folder's listing.
+std::string output_state(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return hash_input_path(path);
+  FileState s;
+  if (!stat_file(path, s)) return "missing";
+  return "file " + std::to_string(s.size) + " " + std::to_string(s.mtime_ns) + " " + std::to_string(s.inode);
+}
+
+std::vector<std::string> outputs_of(const Stage& stage, const Config& config) {
+  return stage.outputs ? stage.outputs(config) : std::vector<std::string>{};
+}
+
+}  // namespace
 
 std::string stamp_path(const Stage& stage, const Config& config) {
   return config.in_work_dir(".stamps/" + stage.name + ".json");
@@ -24,34 +43,41 @@ std::string stage_fingerprint(const Stage& stage, const Config& config) {
   Sha256 h;
   h.update("stage " + stage.name + "\n");
   h.update("seed " + std::to_string(config.run.seed) + " device " + config.run.device + "\n");
-  for (const auto& s : stage.sections) h.update(dump_config(config, s));
+  h.update(result_config_text(config, stage.sections, stage.excluded_keys));
   if (stage.inputs)
     for (const auto& in : stage.inputs(config)) h.update(in + "=" + hash_input_path(in) + "\n");
   return h.hex();
 }
 
-bool stage_up_to_date(const Stage& stage, const Config& config) {
-  std::error_code ec;
-  if (stage.outputs)
-    for (const auto& out : stage.outputs(config))
-      if (!fs::exists(out, ec)) return false;
+StampCheck check_stamp(const Stage& stage, const Config& config) {
+  StampCheck check;
+  check.fingerprint = stage_fingerprint(stage, config);
   const std::string path = stamp_path(stage, config);
-  if (!fs::exists(path, ec)) return false;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return check;
   try {
-    Json stamp = Json::parse(read_file(path), path);
-    return stamp.at("fingerprint").as_string() == stage_fingerprint(stage, config);
+    const Json stamp = Json::parse(read_file(path), path);
+    if (stamp.at("version").as_int() != kStampVersion) return check;
+    if (stamp.at("fingerprint").as_string() != check.fingerprint) return check;
+    const Json& recorded = stamp.at("outputs");
+    const std::vector<std::string> outputs = outputs_of(stage, config);
+    if (recorded.size() != outputs.size()) return check;
+    for (const std::string& out : outputs)
+      if (!recorded.contains(out) || recorded.at(out).as_string() != output_state(out)) return check;
+    check.up_to_date = true;
   } catch (const Error&) {
-    return false;  // an unreadable stamp just means "run again"
+    // An unreadable stamp just means "run again".
   }
+  return check;
 }
 
-void record_stamp(const Stage& stage, const Config& config) {
+void record_stamp(const Stage& stage, const Config& config, const std::string& fingerprint) {
   Json stamp = Json::object();
+  stamp["version"] = kStampVersion;
   stamp["stage"] = stage.name;
-  stamp["fingerprint"] = stage_fingerprint(stage, config);
-  Json outs = Json::array();
-  if (stage.outputs)
-    for (const auto& o : stage.outputs(config)) outs.push_back(o);
+  stamp["fingerprint"] = fingerprint;
+  Json outs = Json::object();
+  for (const auto& o : outputs_of(stage, config)) outs[o] = output_state(o);
   stamp["outputs"] = outs;
   write_file_atomically(stamp_path(stage, config), stamp.dump(2) + "\n");
 }
@@ -77,11 +103,13 @@ int run_pipeline(const Config& config, const PipelineRange& range) {
   int ran = 0;
   for (size_t i = first; i <= last; ++i) {
     const Stage& s = *stages[i];
-    if (!range.force && stage_up_to_date(s, config)) {
+    const StampCheck check = check_stamp(s, config);
+    if (!range.force && check.up_to_date) {
       spdlog::info("[{}/{}] {}: up to date, skipped", i + 1, stages.size(), s.name);
       continue;
     }
     spdlog::info("[{}/{}] {}: running", i + 1, stages.size(), s.name);
+    for (const auto& out : outputs_of(s, config)) remove_stale_partials(out);
     auto t0 = std::chrono::steady_clock::now();
     int rc = s.run(config, StageArgs({}, s.flags));
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -89,11 +117,12 @@ int run_pipeline(const Config& config, const PipelineRange& range) {
       spdlog::error("{} failed with exit code {} after {:.1f} s", s.name, rc, secs);
       return rc;
     }
-    record_stamp(s, config);
+    record_stamp(s, config, check.fingerprint);
     ++ran;
     spdlog::info("[{}/{}] {}: done in {:.1f} s", i + 1, stages.size(), s.name, secs);
   }
   if (ran == 0) spdlog::info("pipeline: everything is up to date, nothing to do");
+  spdlog::debug("pipeline: {} input files read and hashed", FileDigestCache::process().files_hashed());
   return 0;
 }
 

@@ -2,8 +2,9 @@
 // A stage is one recipe of the pipeline (prepare, vqvae-train, ...) or a stand-alone
 // command (export, decode, lm, ...). Each lives in its own <name>_stage.cpp and is listed
 // once in registry.cpp. The stage runner uses `inputs`/`outputs` to decide whether a
-// stage is up to date: it records a stamp (sha256 of the stage's config sections and of
-// every input file) next to the outputs and skips the stage while the stamp matches.
+// stage is up to date: it records a stamp (sha256 of the stage's result-deciding config
+// and of every input, plus the state of every output) and skips the stage while the
+// stamp matches (runner.h).
 #include <functional>
 #include <map>
 #include <string>
@@ -47,6 +48,10 @@ struct Stage {
   bool in_pipeline = false;            // part of `pipeline run`, in registry order
   bool needs_config = true;            // false for commands that take only flags
   std::vector<std::string> sections;   // config sections that affect the outputs
+  // Keys of those sections that cannot change the outputs ("vqvae.train.log_every", or a
+  // sub-section whose effect reaches the stage only through an input file, such as
+  // "vqvae.train" for tokenize): left out of the fingerprint (result_config_text).
+  std::vector<std::string> excluded_keys;
   std::vector<StageFlag> flags;
   // Files (or folders) the stage reads / writes, resolved from the config.
   std::function<std::vector<std::string>(const Config&)> inputs;

@@ -17,6 +17,8 @@ Stage make_tokenize_stage() {
       "the sha256 of the weights and of motions.h5.";
   s.in_pipeline = true;
   s.sections = {"vqvae", "tokenize"};
+  // Training settings reach tokenize only through the weights, an input.
+  s.excluded_keys = {"vqvae.dir", "vqvae.train"};
   s.inputs = [](const Config& c) {
     return std::vector<std::string>{c.in_work_dir(c.data.output), c.in_work_dir(c.vqvae.weights)};
   };

@@ -17,6 +17,10 @@ Stage make_vqvae_train_stage() {
       "ric_positions (the reference's term over the root-relative positions slice).";
   s.in_pipeline = true;
   s.sections = {"vqvae"};
+  // Logging, validation and checkpoint cadence change no weight (validation only
+  // measures); vqvae.dir holds the checkpoints, vqvae.weights is the output itself.
+  s.excluded_keys = {"vqvae.dir", "vqvae.train.log_every", "vqvae.train.val_every", "vqvae.train.val_max_clips",
+                     "vqvae.train.checkpoint_every", "vqvae.train.keep_checkpoints"};
   s.flags = {{"resume", "auto (newest valid checkpoint, if any), none (start over), or a checkpoint dir",
               true, "auto"},
              {"stop-after", "stop after this step without exporting, as if killed (0 = off)", true, "0"}};
