@@ -106,7 +106,7 @@ int run_stage(const Stage& stage, const std::vector<std::string>& rest) {
   init_logging(-1, config.run.log_level);
   StageArgs args(p.flags, stage.flags);
   args.set_positional(p.positional);
-  return stage.run(config, args);
+  return run_stage_command(stage, config, args);
 }
 
 int dispatch(const std::vector<std::string>& args) {

@@ -52,6 +52,7 @@ Stage make_evaluator_import_command() {
   s.usage =
       "Every tensor name and shape is checked against the text, motion and movement\n"
       "encoders; the file is then copied to --out (default <work_dir>/evaluator.safetensors).";
+  s.writes_work_dir = true;
   s.flags = {{"weights", "converted evaluator safetensors", true, ""},
              {"out", "destination", true, ""}};
   s.run = [](const Config& c, const StageArgs& a) {

@@ -8,12 +8,14 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file_digest_cache.h"
 #include "core/log.h"
+#include "core/work_dir_lock.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/finetune/finetune.h"
@@ -105,9 +107,12 @@ int launch_under_mpirun(const Config& c, const StageArgs& args) {
   const std::string config_file = out + "/config.yaml";
   write_file_atomically(config_file, dump_config(c));
   std::vector<std::string> argv = {c.finetune.mpirun, "--allow-run-as-root", "--oversubscribe",
-                                   "-np", std::to_string(c.finetune.ranks),
-                                   std::filesystem::read_symlink("/proc/self/exe").string(),
-                                   "finetune", "--config", config_file};
+                                   "-np", std::to_string(c.finetune.ranks)};
+  // The ranks run under this process's work-dir lock; -x carries its token to ranks on
+  // other hosts too.
+  if (std::getenv(WorkDirLock::env_name())) argv.insert(argv.end(), {"-x", WorkDirLock::env_name()});
+  argv.insert(argv.end(), {std::filesystem::read_symlink("/proc/self/exe").string(), "finetune", "--config",
+                           config_file});
   if (!args.get("resume").empty()) argv.insert(argv.end(), {"--resume", args.get("resume")});
   if (args.has("allow-resume-mismatch")) argv.push_back("--allow-resume-mismatch");
   spdlog::info("finetune: launching {} ranks: {} -np {} ... --config {}", c.finetune.ranks,

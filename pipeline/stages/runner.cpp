@@ -11,6 +11,7 @@
 #include "core/input_hash.h"
 #include "core/json.h"
 #include "core/sha256.h"
+#include "pipeline/stages/work_dir_session.h"
 
 namespace mg {
 namespace fs = std::filesystem;
@@ -97,7 +98,7 @@ int run_pipeline(const Config& config, const PipelineRange& range) {
   size_t first = index_of(range.from, 0), last = index_of(range.to, stages.size() - 1);
   if (first > last) throw bad_input("--from " + range.from + " comes after --to " + range.to);
 
-  make_dirs(config.run.work_dir);
+  WorkDirSession session(config, "pipeline run");
   write_file_atomically(config.in_work_dir("config.yaml"),
                         "# resolved from " + config.source + "\n" + dump_config(config));
   int ran = 0;
@@ -118,12 +119,20 @@ int run_pipeline(const Config& config, const PipelineRange& range) {
       return rc;
     }
     record_stamp(s, config, check.fingerprint);
+    session.save_hash_cache();
     ++ran;
     spdlog::info("[{}/{}] {}: done in {:.1f} s", i + 1, stages.size(), s.name, secs);
   }
   if (ran == 0) spdlog::info("pipeline: everything is up to date, nothing to do");
   spdlog::debug("pipeline: {} input files read and hashed", FileDigestCache::process().files_hashed());
   return 0;
+}
+
+int run_stage_command(const Stage& stage, const Config& config, const StageArgs& args) {
+  if (!stage.in_pipeline && !stage.writes_work_dir) return stage.run(config, args);
+  WorkDirSession session(config, stage.name);
+  for (const auto& out : outputs_of(stage, config)) remove_stale_partials(out);
+  return stage.run(config, args);
 }
 
 }  // namespace mg

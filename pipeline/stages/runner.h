@@ -18,8 +18,13 @@ struct PipelineRange {
   bool force = false; // run even when up to date
 };
 
-// Returns the exit code of the first failing stage, or 0.
+// Holds the work-dir lock for the whole run. Returns the exit code of the first failing
+// stage, or 0.
 int run_pipeline(const Config& config, const PipelineRange& range);
+
+// Runs one stage or command as `motiongpt <name>` does: a pipeline stage, or a command
+// that writes into the work dir, under the work-dir lock. Returns its exit code.
+int run_stage_command(const Stage& stage, const Config& config, const StageArgs& args);
 
 // The fingerprint of a stage for this config: sha256 over result_config_text of its
 // sections (minus its excluded keys), the run seed and device, and the content hash of

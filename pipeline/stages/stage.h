@@ -52,6 +52,9 @@ struct Stage {
   // sub-section whose effect reaches the stage only through an input file, such as
   // "vqvae.train" for tokenize): left out of the fingerprint (result_config_text).
   std::vector<std::string> excluded_keys;
+  // A command outside the pipeline that writes into run.work_dir (pipeline stages always
+  // do): it holds the work-dir lock while it runs.
+  bool writes_work_dir = false;
   std::vector<StageFlag> flags;
   // Files (or folders) the stage reads / writes, resolved from the config.
   std::function<std::vector<std::string>(const Config&)> inputs;

@@ -18,6 +18,7 @@ Stage make_vqvae_import_command() {
       "shape is checked against vqvae.model; missing, unexpected and mis-shaped tensors\n"
       "are all reported. On success the weights are written to vqvae.weights (or\n"
       "--output), where tokenize and decode read them.";
+  s.writes_work_dir = true;
   s.flags = {{"output", "destination (default: vqvae.weights under run.work_dir)", true, ""}};
   s.run = [](const Config& c, const StageArgs& a) {
     if (a.positional().size() != 1)

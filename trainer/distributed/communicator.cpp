@@ -16,6 +16,12 @@ bool launched_by_mpi() {
   return false;
 }
 
+int launcher_rank() {
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+    if (const char* s = std::getenv(v)) return std::atoi(s);
+  return 0;
+}
+
 std::unique_ptr<Communicator> make_communicator() {
   if (launched_by_mpi()) return std::make_unique<MpiCommunicator>();
   return std::make_unique<SingleProcessCommunicator>();

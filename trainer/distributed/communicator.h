@@ -46,6 +46,9 @@ class Communicator {
 // True when this process was started by an MPI launcher (mpirun/srun set PMI or OMPI
 // variables), i.e. when make_communicator() would give an MPI communicator.
 bool launched_by_mpi();
+// This process's rank as the launcher's environment gives it (0 when not launched by
+// MPI): known before MPI is initialised, e.g. to let rank 0 alone take the work-dir lock.
+int launcher_rank();
 
 // The MPI communicator when launched_by_mpi(), else a single-process one. The returned
 // object owns the MPI session: MPI is initialised on the first call and finalised when
