@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "core/error.h"
+
 namespace mg {
 
 size_t utf8_sequence_length(const unsigned char* s, size_t i, size_t n) {
@@ -47,6 +49,16 @@ std::string escape_invalid_utf8(const std::string& s) {
     ++i;
   }
   return out;
+}
+
+void require_utf8_line(const std::string& text, const std::string& file, int64_t line) {
+  const size_t bad = first_invalid_utf8(text);
+  if (bad == std::string::npos) return;
+  throw bad_input("not valid UTF-8 (byte " + std::to_string(bad + 1) + " of the line): \"" +
+                  escape_invalid_utf8(text) + "\"")
+      .file(file)
+      .row(line)
+      .hint("text files are read as UTF-8: convert this one, e.g. iconv -f latin1 -t utf-8");
 }
 
 }  // namespace mg

@@ -3,6 +3,7 @@
 // U+DFFF) and code points past U+10FFFF are invalid. Every text the project writes into
 // a format that promises UTF-8 (JSON, HDF5 UTF-8 strings) is checked with these.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace mg {
@@ -20,5 +21,9 @@ inline bool is_valid_utf8(const std::string& s) { return first_invalid_utf8(s) =
 // `s` with every byte that is not part of a valid sequence written as \xNN, so that a
 // message quoting bad text is itself valid UTF-8.
 std::string escape_invalid_utf8(const std::string& s);
+
+// Throws mg::Error (BadInput) naming `file` and `line` (1-based) when `text`, a line of
+// a text file, is not valid UTF-8: the message quotes it with the bad bytes escaped.
+void require_utf8_line(const std::string& text, const std::string& file, int64_t line);
 
 }  // namespace mg

@@ -6,6 +6,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/strings.h"
+#include "core/utf8.h"
 #include "dataprep/bvh/bvh_reader.h"
 
 namespace mg {
@@ -40,6 +41,7 @@ std::map<std::string, std::vector<Caption>> read_bvh_captions(const std::string&
   for (int line = 1; std::getline(in, raw); ++line) {
     const std::string s = trim(raw);
     if (s.empty() || s.rfind("//", 0) == 0) continue;
+    require_utf8_line(raw, path, line);  // motions.h5 stores captions as UTF-8
     const std::vector<std::string> f = split_hash(s);
     auto fail = [&](const std::string& msg) {
       return bad_input(msg).file(path).field("line " + std::to_string(line))

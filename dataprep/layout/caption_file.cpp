@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/utf8.h"
 
 namespace mg {
 
@@ -48,6 +49,7 @@ double parse_seconds(const std::string& text, const std::string& file, int64_t r
 }  // namespace
 
 Caption parse_caption_line(const std::string& line, const std::string& file, int64_t row) {
+  require_utf8_line(line, file, row);  // motions.h5 stores captions as UTF-8
   std::vector<std::string> f = split_hash(strip(line));
   if (f.size() != 4)
     throw bad_input("expected 4 '#'-separated fields (caption#tokens#start#end), got " +

@@ -13,7 +13,8 @@ namespace mg {
 
 // One line. `file` and `row` (1-based line number) only name the place in errors.
 // Throws mg::Error (BadInput) naming file, field (caption/start/end) and row for a line
-// without exactly 4 fields, an empty caption, or a start/end that is not a number >= 0.
+// that is not valid UTF-8, without exactly 4 fields, with an empty caption, or with a
+// start/end that is not a number >= 0.
 Caption parse_caption_line(const std::string& line, const std::string& file, int64_t row);
 
 // Every caption of a file, in file order (possibly none).

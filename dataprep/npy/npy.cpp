@@ -34,6 +34,13 @@ Loaded load(const std::string& path) {
   return l;
 }
 
+void require_floating(const NpyHeader& h, const std::string& path, const std::string& what) {
+  if (h.dtype != "<f4" && h.dtype != "<f8")
+    throw bad_input(what + " must be float32 or float64, got dtype " + h.dtype).file(path).field("dtype")
+        .hint("an integer array is not a measurement: convert it with numpy (astype(np.float32)) "
+              "if its values really are in the expected units");
+}
+
 int64_t element_count(const std::vector<int64_t>& shape) {
   int64_t n = 1;
   for (int64_t d : shape) n *= d;
@@ -62,6 +69,15 @@ void convert(const Loaded& l, T* out) {
   else throw internal_error("npy: dtype " + dt + " passed the header check");
 }
 
+NpyArray array_of(const Loaded& l) {
+  NpyArray a;
+  a.shape = l.header.shape;
+  a.dtype = l.header.dtype;
+  a.data.resize(size_t(element_count(a.shape)));
+  convert(l, a.data.data());
+  return a;
+}
+
 void write_npy(const std::string& path, const std::string& dtype, const void* data,
                size_t item_size, const std::vector<int64_t>& shape) {
   if (!host_is_little_endian())
@@ -84,18 +100,17 @@ int64_t NpyArray::size() const { return element_count(shape); }
 
 NpyHeader read_npy_header(const std::string& path) { return load(path).header; }
 
-NpyArray read_npy(const std::string& path) {
+NpyArray read_npy(const std::string& path) { return array_of(load(path)); }
+
+NpyArray read_npy_real(const std::string& path, const std::string& what) {
   Loaded l = load(path);
-  NpyArray a;
-  a.shape = l.header.shape;
-  a.dtype = l.header.dtype;
-  a.data.resize(size_t(element_count(a.shape)));
-  convert(l, a.data.data());
-  return a;
+  require_floating(l.header, path, what);
+  return array_of(l);
 }
 
 std::vector<float> read_npy_f32(const std::string& path, std::vector<int64_t>* shape) {
   Loaded l = load(path);
+  require_floating(l.header, path, "a floating-point array");
   std::vector<float> out(size_t(element_count(l.header.shape)));
   convert(l, out.data());
   if (shape) *shape = l.header.shape;

@@ -22,7 +22,7 @@ std::vector<std::array<double, 3>> resolve_target_offsets(const PrepareOptions& 
         .hint("the KIT target 03950 is not public: set data.target_file to a (21, 3) .npy frame, "
               "or use data.input: features");
   }
-  NpyArray a = read_npy(opts.target_file);
+  NpyArray a = read_npy_real(opts.target_file, "the target skeleton frame (metres)");
   if (a.shape.size() != 2 || a.shape[1] != 3 || a.shape[0] < sk.joints)
     throw bad_input("target frame must be (>= " + std::to_string(sk.joints) + ", 3)")
         .file(opts.target_file).field("shape");

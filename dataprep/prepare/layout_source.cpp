@@ -70,7 +70,7 @@ void check_joint_shape(const NpyArray& a, const Skeleton& sk, const std::string&
 void load_joints(const Layout& L, const std::string& id, const std::string& file_id, bool mirror,
                  Loaded& out) {
   const std::string path = L.motion_dir + "/" + file_id + ".npy";
-  NpyArray a = read_npy(path);
+  NpyArray a = read_npy_real(path, "joint positions (metres)");
   check_joint_shape(a, *L.sk, path);
   const int64_t frames = a.shape[0], j_in = a.shape[1], J = L.sk->joints;
   if (const char* why = length_skip_reason(frames - 1, L.opts->min_len, L.opts->max_len, *L.sk)) {

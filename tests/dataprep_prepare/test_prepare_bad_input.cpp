@@ -3,6 +3,7 @@
 // counted warning and a file with the rest.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/atomic_file.h"
@@ -89,6 +90,43 @@ TEST(PrepareBadInput, WrongFeatureWidth) {
   std::vector<float> f(60 * 251, 0.5f);
   write_npy_f32(L.root + "/new_joint_vecs/000000.npy", f.data(), {60, 251});
   EXPECT_CONTAINS(L.fatal(L.opts("features")), "new_joint_vecs/000000.npy: shape: shape is not (R, 263)");
+}
+
+TEST(PrepareBadInput, IntegerJointsAreRefusedNamingTheDtype) {
+  MG_REQUIRE_FIXTURES();
+  BadLayout L;
+  std::vector<int64_t> shape;
+  std::vector<float> j = read_npy_f32(L.joints("000000"), &shape);
+  std::vector<int64_t> mm(j.size());  // millimetres as integers: read as metres, 1000x too big
+  for (size_t i = 0; i < j.size(); ++i) mm[i] = int64_t(std::lround(j[i] * 1000));
+  write_npy_i64(L.joints("000000"), mm.data(), shape);
+  std::string e = L.fatal(L.opts());
+  EXPECT_CONTAINS(e, "joints/000000.npy: dtype: joint positions (metres) must be float32 or float64, got dtype <i8");
+}
+
+TEST(PrepareBadInput, CaptionThatIsNotUtf8IsRefusedNamingFileAndLine) {
+  MG_REQUIRE_FIXTURES();
+  BadLayout L;
+  test::write_text(L.root + "/texts/012314.txt",
+                   "a person walks.#a/DET person/NOUN#0.0#0.0\na person waves at the caf\xe9.#a/DET#0.0#0.0\n");
+  std::string e = L.fatal(L.opts());
+  EXPECT_CONTAINS(e, "texts/012314.txt: row 2: not valid UTF-8");
+  EXPECT_CONTAINS(e, "caf\\xE9");  // quoted with the bad byte escaped
+}
+
+// What prepare writes as text, h5py reads back: UTF-8 captions beyond ASCII included.
+TEST(PrepareBadInput, Utf8CaptionsReadBackInH5py) {
+  MG_REQUIRE_FIXTURES();
+  MG_REQUIRE_PYTHON("h5py");
+  BadLayout L;
+  const std::string caption = "a person waves at the caf\xc3\xa9 \xe2\x80\x94 twice \xf0\x9f\x91\x8b";
+  test::write_text(L.root + "/texts/012314.txt", caption + "#a/DET#0.0#0.0\n");
+  run_prepare(L.opts(), L.out);
+  test::CommandResult r = test::run_python(
+      "import h5py\nf = h5py.File('" + L.out + "', 'r')\n"
+      "t = [s.decode('utf-8') if isinstance(s, bytes) else s for s in f['captions/text'][:]]\n"
+      "assert '" + caption + "' in t, t\nprint('ok')\n");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 TEST(PrepareBadInput, NanFramesAreACountedSkip) {

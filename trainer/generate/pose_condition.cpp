@@ -27,7 +27,7 @@ std::vector<float> load_features(const std::string& path, const Skeleton& sk, in
     joints = std::move(clip.positions);
     frames = clip.frames;
   } else if (ext == ".npy") {
-    NpyArray a = read_npy(path);
+    NpyArray a = read_npy_real(path, "a condition motion (features or joint positions)");
     if (a.shape.size() == 2 && a.shape[1] == sk.feature_dim) {
       rows = a.shape[0];
       return std::vector<float>(a.data.begin(), a.data.end());
