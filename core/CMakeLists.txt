@@ -1,6 +1,7 @@
 # What every library stands on: errors, logging, JSON, hashing, atomic files, progress,
-# threads, strings, seeded random streams, build information. No libtorch, no HDF5, no MPI.
-mg_component(core DEPS spdlog::spdlog Threads::Threads)
+# threads, strings, seeded random streams, build information. No libtorch, no HDF5, no
+# MPI; SHA-256 is OpenSSL's (libcrypto).
+mg_component(core DEPS spdlog::spdlog Threads::Threads OpenSSL::Crypto)
 
 # Build information (core/build_info.h), fixed at configure time. A commit or a checkout
 # re-runs the configure step (HEAD and the branch's ref are configure dependencies);

@@ -2,10 +2,10 @@
 #include "dataprep/npy/npy.h"
 
 #include <cstring>
-#include <fstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_writer.h"
 #include "dataprep/npy/npy_header.h"
 
 namespace mg {
@@ -32,6 +32,13 @@ Loaded load(const std::string& path) {
   l.bytes = read_file(path);
   l.header = npy_detail::parse_header(l.bytes, int64_t(l.bytes.size()), path);
   return l;
+}
+
+void require_floating(const NpyHeader& h, const std::string& path, const std::string& what) {
+  if (h.dtype != "<f4" && h.dtype != "<f8")
+    throw bad_input(what + " must be float32 or float64, got dtype " + h.dtype).file(path).field("dtype")
+        .hint("an integer array is not a measurement: convert it with numpy (astype(np.float32)) "
+              "if its values really are in the expected units");
 }
 
 int64_t element_count(const std::vector<int64_t>& shape) {
@@ -62,6 +69,15 @@ void convert(const Loaded& l, T* out) {
   else throw internal_error("npy: dtype " + dt + " passed the header check");
 }
 
+NpyArray array_of(const Loaded& l) {
+  NpyArray a;
+  a.shape = l.header.shape;
+  a.dtype = l.header.dtype;
+  a.data.resize(size_t(element_count(a.shape)));
+  convert(l, a.data.data());
+  return a;
+}
+
 void write_npy(const std::string& path, const std::string& dtype, const void* data,
                size_t item_size, const std::vector<int64_t>& shape) {
   if (!host_is_little_endian())
@@ -71,11 +87,10 @@ void write_npy(const std::string& path, const std::string& dtype, const void* da
   const std::string header = npy_detail::format_header(dtype, shape);
   const size_t bytes = size_t(element_count(shape)) * item_size;
   write_atomically(path, [&](const std::string& tmp) {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(header.data(), std::streamsize(header.size()));
-    if (bytes) f.write(static_cast<const char*>(data), std::streamsize(bytes));
+    FileWriter f(tmp);
+    f.write(header);
+    f.write(data, bytes);
     f.close();
-    if (!f) throw bad_input("cannot write " + tmp).file(path).hint("disk full or not writable?");
   });
 }
 
@@ -85,18 +100,17 @@ int64_t NpyArray::size() const { return element_count(shape); }
 
 NpyHeader read_npy_header(const std::string& path) { return load(path).header; }
 
-NpyArray read_npy(const std::string& path) {
+NpyArray read_npy(const std::string& path) { return array_of(load(path)); }
+
+NpyArray read_npy_real(const std::string& path, const std::string& what) {
   Loaded l = load(path);
-  NpyArray a;
-  a.shape = l.header.shape;
-  a.dtype = l.header.dtype;
-  a.data.resize(size_t(element_count(a.shape)));
-  convert(l, a.data.data());
-  return a;
+  require_floating(l.header, path, what);
+  return array_of(l);
 }
 
 std::vector<float> read_npy_f32(const std::string& path, std::vector<int64_t>* shape) {
   Loaded l = load(path);
+  require_floating(l.header, path, "a floating-point array");
   std::vector<float> out(size_t(element_count(l.header.shape)));
   convert(l, out.data());
   if (shape) *shape = l.header.shape;

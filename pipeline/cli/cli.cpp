@@ -86,7 +86,7 @@ int run_command(const Stage& stage, const std::vector<std::string>& rest, const 
   if (a.help) { print_stage_help(stage); return 0; }
   Config config = config_for(a, stage.needs_config, command);
   start_logging(a, config);
-  return run_stage_logged(stage, config, StageArgs(a.flags, stage.flags));
+  return run_stage_command(stage, config, StageArgs(a.flags, stage.flags));
 }
 
 int run_pipeline_command(const std::vector<std::string>& rest) {

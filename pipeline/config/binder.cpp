@@ -79,7 +79,7 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
     throw bad_input("--set expects key.path=value, got '" + assignment + "'");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
-  if (invalid_utf8_offset(assignment) != std::string::npos)
+  if (first_invalid_utf8(assignment) != std::string::npos)
     throw bad_input("--set " + path + ": the value is not UTF-8");
   YAML::Node value;
   try {

@@ -50,6 +50,16 @@ Config parse_config(const std::string& yaml_text, const std::string& source,
 // Resolved YAML of the whole config, or of one section ("vqvae") when given.
 std::string dump_config(const Config& c, const std::string& section = "");
 
+// The result-deciding config text of `sections`: one "section.key: value" line per
+// setting (values in YAML flow form), leaving out every key of `excluded_keys`
+// ("vqvae.train.log_every", or a whole sub-section such as "vqvae.train"). Options that
+// cannot change a result (how often it is logged or saved, how it is launched) are
+// excluded, so changing them leaves the text, and a stamp or resume fingerprint made of
+// it, as it was; a resume refusal can quote the line that changed. An excluded key
+// outside `sections` or not in the config is an internal error (a typo).
+std::string result_config_text(const Config& c, const std::vector<std::string>& sections,
+                               const std::vector<std::string>& excluded_keys);
+
 // The text of configs/demo.yaml, compiled into the binary.
 const std::string& embedded_demo_config();
 

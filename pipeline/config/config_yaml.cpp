@@ -50,7 +50,7 @@ void check_no_duplicate_keys(const YAML::Node& root, const std::string& source) 
 // Bytes that are not UTF-8 are refused: yaml-cpp passes them through, and they would
 // reach HDF5 attributes and JSON files that no reader can decode.
 void check_utf8(const std::string& text, const std::string& source) {
-  const size_t bad = invalid_utf8_offset(text);
+  const size_t bad = first_invalid_utf8(text);
   if (bad == std::string::npos) return;
   size_t line = 1, col = 1;
   for (size_t i = 0; i < bad; ++i) {
@@ -65,7 +65,7 @@ void check_utf8(const std::string& text, const std::string& source) {
   try {  // name the key whose text holds it, when the text parses
     std::string key;
     walk(YAML::Load(text), "", [&](const YAML::Node& n, const std::string& path) {
-      if (key.empty() && n.IsScalar() && invalid_utf8_offset(n.Scalar()) != std::string::npos) key = path;
+      if (key.empty() && n.IsScalar() && first_invalid_utf8(n.Scalar()) != std::string::npos) key = path;
     });
     if (!key.empty()) e.field(key);
   } catch (const YAML::Exception&) {

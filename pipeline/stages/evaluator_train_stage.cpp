@@ -4,7 +4,6 @@
 // `motiongpt evaluator-import` installs a released evaluator in the same folder layout.
 #include "core/error.h"
 #include "core/log.h"
-#include "pipeline/config/result_config.h"
 #include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
@@ -109,6 +108,7 @@ Stage make_evaluator_import_command() {
   Stage s;
   s.name = "evaluator-import";
   s.summary = "check a converted T2M evaluator and install it as an evaluator folder for evaluate";
+  s.writes_work_dir = true;
   s.usage =
       "Checks every tensor of --weights (names and shapes of the movement, motion and text\n"
       "encoders), --mean/--std (the evaluator's meta statistics, one value per feature) and\n"

@@ -6,9 +6,8 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_digest_cache.h"
 #include "core/log.h"
-#include "core/sha256.h"
-#include "pipeline/config/result_config.h"
 #include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
@@ -25,19 +24,26 @@ std::string tokenizer_of(const Config& c) {
   return c.model.tokenizer.empty() ? model_dir_of(c) + "/tokenizer.model" : c.in_work_dir(c.model.tokenizer);
 }
 
-// The settings that decide the trained weights: model, lora, the finetune fields that
-// change the result (not where it is written, how often it is logged or saved, or how
-// it is launched), the seed and the training data's hash.
-std::string result_fingerprint(const Config& c, const std::string& instructions) {
-  std::vector<std::string> excluded = {
-      "finetune.output", "finetune.ranks", "finetune.mpirun", "finetune.val_every", "finetune.val_examples",
-      "finetune.log_every", "finetune.checkpoint_every", "finetune.keep_last", "finetune.resume",
+// The finetune options that cannot change the trained weights: where they are written,
+// how often the run logs, validates or saves, how it resumes and how it is launched.
+const std::vector<std::string>& finetune_excluded_keys() {
+  static const std::vector<std::string> keys = {
+      "finetune.output",    "finetune.ranks",       "finetune.mpirun",
+      "finetune.val_every", "finetune.val_examples", "finetune.log_every",
+      "finetune.checkpoint_every", "finetune.keep_last", "finetune.resume",
       "finetune.allow_resume_mismatch"};
+  return keys;
+}
+
+// What a checkpoint must have been trained with to be resumed: the result-deciding
+// model, lora and finetune settings, the seed and the training data's hash.
+std::string result_fingerprint(const Config& c, const std::string& instructions) {
+  std::vector<std::string> excluded = finetune_excluded_keys();
   if (c.finetune.schedule != "cosine") excluded.push_back("finetune.steps");  // a constant schedule may be extended
   std::string text = result_config_text(c, {"model", "lora", "finetune"}, excluded);
   text += "run.seed: " + std::to_string(c.run.seed) + "\n";
   if (std::filesystem::is_regular_file(instructions))
-    text += "instructions_sha256: " + sha256_file(instructions) + "\n";
+    text += "instructions_sha256: " + cached_sha256_file(instructions) + "\n";
   return text;
 }
 
@@ -100,6 +106,7 @@ Stage make_finetune_stage() {
       "checkpoint; a damaged one is skipped with a warning.";
   s.in_pipeline = true;
   s.sections = {"model", "lora", "finetune"};
+  s.excluded_keys = finetune_excluded_keys();
   s.flags = {{"resume", "auto | never | a checkpoint directory (default: finetune.resume)", true, ""},
              {"allow-resume-mismatch", "resume even if the world size or the config differ", false, ""}};
   s.inputs = [](const Config& c) {

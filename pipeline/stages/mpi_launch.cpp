@@ -7,10 +7,12 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/work_dir_lock.h"
 
 extern char** environ;
 
@@ -53,9 +55,11 @@ int launch_under_mpirun(const Config& c, const std::string& stage, int ranks, co
   make_dirs(run_dir);
   const std::string config_file = run_dir + "/config.yaml";
   write_file_atomically(config_file, dump_config(c));
-  std::vector<std::string> argv = {mpirun, "--allow-run-as-root", "--oversubscribe", "-np", std::to_string(ranks),
-                                   std::filesystem::read_symlink("/proc/self/exe").string(), stage, "--config",
-                                   config_file};
+  std::vector<std::string> argv = {mpirun, "--allow-run-as-root", "--oversubscribe", "-np", std::to_string(ranks)};
+  // The ranks run under this process's work-dir lock; -x carries its token to ranks on
+  // other hosts too.
+  if (std::getenv(WorkDirLock::env_name())) argv.insert(argv.end(), {"-x", WorkDirLock::env_name()});
+  argv.insert(argv.end(), {std::filesystem::read_symlink("/proc/self/exe").string(), stage, "--config", config_file});
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   spdlog::info("{}: launching {} ranks: {} -np {} ... --config {}", stage, ranks, mpirun, ranks, config_file);
   return spawn_and_wait(argv, field);

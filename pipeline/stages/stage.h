@@ -2,8 +2,9 @@
 // A stage is one recipe of the pipeline (prepare, vqvae-train, ...) or a stand-alone
 // command (export, decode, lm, ...). Each lives in its own <name>_stage.cpp and is listed
 // once in registry.cpp. The stage runner uses `inputs`/`outputs` to decide whether a
-// stage is up to date: it records a stamp (sha256 of the stage's config sections and of
-// every input file) next to the outputs and skips the stage while the stamp matches.
+// stage is up to date: it records a stamp (sha256 of the stage's result-deciding config
+// and of every input, plus the state of every output) and skips the stage while the
+// stamp matches (runner.h).
 #include <functional>
 #include <map>
 #include <string>
@@ -45,6 +46,13 @@ struct Stage {
   bool needs_config = true;            // false for commands that take only flags
   bool log_file = true;                // appends its log to <work_dir>/logs/<name>.log
   std::vector<std::string> sections;   // config sections that affect the outputs
+  // Keys of those sections that cannot change the outputs ("vqvae.train.log_every", or a
+  // sub-section whose effect reaches the stage only through an input file, such as
+  // "vqvae.train" for tokenize): left out of the fingerprint (result_config_text).
+  std::vector<std::string> excluded_keys;
+  // A command outside the pipeline that writes into run.work_dir (pipeline stages always
+  // do): it holds the work-dir lock while it runs.
+  bool writes_work_dir = false;
   std::vector<StageFlag> flags;
   // The flags `pipeline run` gives the stage (generate: --from-split).
   std::map<std::string, std::string> pipeline_flags;

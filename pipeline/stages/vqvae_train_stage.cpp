@@ -1,5 +1,4 @@
 #include "core/error.h"
-#include "pipeline/config/result_config.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/vqvae/vqvae_trainer.h"
 
@@ -39,6 +38,7 @@ Stage make_vqvae_train_stage() {
       "same command again to resume (vqvae.train.resume: auto).";
   s.in_pipeline = true;
   s.sections = {"vqvae"};
+  s.excluded_keys = kNotInResult;
   s.flags = {{"resume", "auto | never | a checkpoint directory (default: vqvae.train.resume)", true, ""},
              {"stop-after", "stop after this step without exporting, as if killed (0 = off)", true, "0"}};
   s.inputs = [](const Config& c) { return std::vector<std::string>{c.in_work_dir(c.data.output)}; };

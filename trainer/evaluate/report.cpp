@@ -48,10 +48,11 @@ std::string codes_text(const std::vector<int64_t>& c, size_t limit = 12) {
   return c.size() > limit ? s + ",…" : s;
 }
 
+// null for a metric that could not be computed (NaN), as report.json documents.
 Json value_json(const MetricValue& v) {
   Json j = Json::object();
-  j["mean"] = v.mean;
-  j["interval95"] = v.interval;
+  j["mean"] = Json::number_or_null(v.mean);
+  j["interval95"] = Json::number_or_null(v.interval);
   return j;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// The files of `evaluate`: report.json (every value with its 95% interval) and report.md
+// The files of `evaluate`: report.json (every value with its 95% interval, null where it
+// could not be computed) and report.md
 // (the tables a user reads, with the paper's numbers beside ours where it has them), both
 // atomic (docs/formats.md#reportjson).
 #include <string>

@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "core/random.h"
-#include "core/sha256.h"
+#include "core/file_digest_cache.h"
 #include "dataprep/motion/normalization.h"
 #include "trainer/evaluator/evaluator_trainer.h"
 
@@ -52,7 +52,7 @@ EvaluatorData load_evaluator_data(const EvaluatorTrainJob& job) {
   const EvaluatorTrainOptions& o = job.opts;
   if (o.movement_window < 8 || o.movement_window % 4 != 0)
     throw bad_input("must be a multiple of 4, at least 8").field("evaluator_train.movement_window");
-  EvaluatorData d{read_motions(job.motions_path), sha256_file(job.motions_path), {}, {}, {}, {}, {},
+  EvaluatorData d{read_motions(job.motions_path), cached_sha256_file(job.motions_path), {}, {}, {}, {}, {},
                   WordVectors({"unk"}, {0.f}, 1), true};
   MotionsFile& m = d.motions;
   check_stats(m.mean, m.std, m.feature_dim, job.motions_path);

@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_writer.h"
 
 namespace mg {
 
@@ -42,13 +43,10 @@ MetricsCsv::MetricsCsv(const std::string& path, std::vector<std::string> columns
   std::error_code ec;
   if (resume_step >= 0 && std::filesystem::exists(path, ec)) content += kept_rows(path, header(), resume_step);
   write_file_atomically(path, content);
-  file_ = std::fopen(path.c_str(), "a");
-  if (!file_) throw bad_input("cannot open for appending").file(path);
+  file_ = std::make_unique<FileWriter>(path, FileWriter::Mode::Append);
 }
 
-MetricsCsv::~MetricsCsv() {
-  if (file_) std::fclose(file_);
-}
+MetricsCsv::~MetricsCsv() = default;
 
 std::string MetricsCsv::header() const {
   std::string h;
@@ -72,8 +70,7 @@ void MetricsCsv::append(const std::vector<std::optional<double>>& values) {
     }
   }
   line += '\n';
-  if (std::fputs(line.c_str(), file_) < 0 || std::fflush(file_) != 0)
-    throw bad_input("cannot write metrics row").file(path_).hint("is the disk full?");
+  file_->write(line);
 }
 
 }  // namespace mg

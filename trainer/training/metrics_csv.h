@@ -5,12 +5,14 @@
 // and lr columns of a resumed run equal an uninterrupted run's byte for byte; empty
 // cells are values not measured at that step (validation columns between validations).
 #include <cstdint>
-#include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace mg {
+
+class FileWriter;
 
 class MetricsCsv {
  public:
@@ -23,8 +25,9 @@ class MetricsCsv {
   MetricsCsv(const MetricsCsv&) = delete;
   MetricsCsv& operator=(const MetricsCsv&) = delete;
 
-  // Appends and flushes one row, values in column order (a killed run loses at most the
-  // row being written). mg::Error (Internal) on a wrong number of values.
+  // Appends one row, values in column order, with one write (a killed run loses at most
+  // the row being written). mg::Error (Internal) on a wrong number of values; a failed
+  // write is an io_error naming the file.
   void append(const std::vector<std::optional<double>>& values);
 
   const std::vector<std::string>& columns() const { return columns_; }
@@ -33,7 +36,7 @@ class MetricsCsv {
  private:
   std::string path_;
   std::vector<std::string> columns_;
-  std::FILE* file_ = nullptr;
+  std::unique_ptr<FileWriter> file_;
 };
 
 }  // namespace mg

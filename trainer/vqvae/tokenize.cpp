@@ -8,12 +8,12 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/file_digest_cache.h"
 #include "core/random.h"
-#include "core/sha256.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
-#include "trainer/runtime/device.h"
 #include "dataprep/motion/normalization.h"
+#include "trainer/runtime/device.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/vqvae/vqvae_weights.h"
 
@@ -136,8 +136,8 @@ TokenizeReport run_tokenize(const TokenizeJob& job) {
   CodesFile out = assemble(m, windows, codes);
   out.codebook_size = job.model.nb_code;
   out.downsample = ds;
-  out.vqvae_sha256 = sha256_file(job.weights_path);
-  out.motions_sha256 = sha256_file(job.motions_path);
+  out.vqvae_sha256 = cached_sha256_file(job.weights_path);
+  out.motions_sha256 = cached_sha256_file(job.motions_path);
   out.config_yaml = job.config_yaml;
   write_codes(job.output_path, out);
   r.sequences = out.sequences();

@@ -1,0 +1,182 @@
+// The measurement of `evaluate` checked with stub answers whose outcome is known:
+//   - answers that copy the ground-truth codes reproduce every condition, reach the VQ
+//     floor exactly (same frames, same windows) and close the whole gap to it;
+//   - answers that ignore the condition (the text-only answer for every prompt) close
+//     none of it, and reproduce the condition only by chance;
+//   - the evaluator rows: the text-only row of copied codes equals the VQ-VAE row exactly.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <map>
+
+#include "core/random.h"
+#include "tests/common/test_env.h"
+#include "trainer/evaluate/condition_match.h"
+#include "trainer/evaluate/evaluate.h"
+#include "trainer/evaluator/evaluator_trainer.h"
+#include "trainer/evaluator/text_motion_evaluator.h"
+#include "trainer/vqvae/decode.h"
+#include "trainer/vqvae/vqvae_model.h"
+#include "trainer/vqvae/vqvae_weights.h"
+
+namespace mg {
+namespace {
+
+constexpr int kDim = 263;
+
+VqvaeModelOptions tiny_vqvae() {
+  VqvaeModelOptions o;
+  o.nb_code = 16;
+  o.code_dim = 8;
+  o.width = 12;
+  o.depth = 1;
+  return o;
+}
+
+// Items whose ground truth is its own codes' decoding plus noise: the floor is not zero.
+std::vector<EvalItem> make_items(const MotionDecoder& dec, int n) {
+  std::vector<EvalItem> items;
+  SplitMix64 rng(5);
+  for (int i = 0; i < n; ++i) {
+    EvalItem it;
+    it.motion = i;
+    for (int k = 0, L = 6 + int(rng.below(6)); k < L; ++k) it.codes.push_back(int64_t(rng.below(16)));
+    it.captions = {"a person does motion " + std::to_string(i % 7) + ".", "someone moves " + std::to_string(i) + "."};
+    for (const auto& c : it.captions) it.words.push_back(caption_words(c, ""));
+    DecodedMotion d = dec.decode(it.codes);
+    it.frames = d.frames;
+    it.raw = d.features;
+    for (float& v : it.raw) v += float(rng.uniform(-0.5, 0.5));
+    it.features = it.raw;  // mean 0, std 1: normalized == raw
+    items.push_back(std::move(it));
+  }
+  return items;
+}
+
+// Answers with the ground truth's codes, or for "ignore" the same made-up codes for every
+// prompt of an item (the text-only answer stands for all).
+class StubAnswers : public AnswerSource {
+ public:
+  StubAnswers(const std::vector<EvalItem>& items, bool ignore) : items_(items), ignore_(ignore) {}
+  std::vector<Answer> answer(const std::vector<EvalPrompt>& prompts) override {
+    std::vector<Answer> out;
+    for (const EvalPrompt& p : prompts) {
+      std::vector<int64_t> codes = items_[p.item].codes;
+      if (ignore_ || p.prompt.task == TaskKind::T2M)
+        for (int64_t& c : codes) c = (c * 7 + 3) % 16;  // a different motion of the same length
+      out.push_back({codes, true});
+      ++answered;
+    }
+    return out;
+  }
+  int64_t answered = 0;
+
+ private:
+  const std::vector<EvalItem>& items_;
+  bool ignore_;
+};
+
+struct Fixture {
+  test::TempDir dir{"evalm"};
+  std::unique_ptr<MotionDecoder> decoder;
+  std::vector<EvalItem> items;
+  EvaluationInputs in;
+  EvaluateOptions opts;
+  InstructOptions instruct;
+
+  explicit Fixture(int n) {
+    torch::manual_seed(3);
+    Vqvae model(kDim, tiny_vqvae());
+    save_reference_weights(model, dir / "vq.safetensors", {});
+    decoder = std::make_unique<MotionDecoder>(dir / "vq.safetensors", tiny_vqvae(), std::vector<float>(kDim, 0.f),
+                                              std::vector<float>(kDim, 1.f));
+    items = make_items(*decoder, n);
+    in.items = items;
+    in.decoder = decoder.get();
+    in.mean.assign(kDim, 0.f);
+    in.std.assign(kDim, 1.f);
+    in.max_codes = 12;
+    opts.repeats = 3;
+    opts.tasks = {"init", "last", "key"};
+  }
+};
+
+TEST(EvaluateMeasurement, CopiedGroundTruthReachesTheFloorExactly) {
+  Fixture f(10);
+  StubAnswers stub(f.items, false);
+  const EvaluateReport r = evaluate_answers(f.in, stub, f.opts, f.instruct);
+  EXPECT_EQ(stub.answered, 3 * 10 * 4);
+  ASSERT_EQ(r.tasks.size(), 3u);
+  for (const TaskConsistency& t : r.tasks) {
+    EXPECT_EQ(t.reproduced.mean, 1.0) << t.task;
+    EXPECT_EQ(t.recon.mean, t.recon_vq.mean) << t.task;  // the same frames, the same windows
+    EXPECT_EQ(t.vel.mean, t.vel_vq.mean) << t.task;
+    EXPECT_GT(t.recon_text.mean, t.recon_vq.mean) << t.task;
+    EXPECT_NEAR(t.gap_closed.mean, 1.0, 1e-12) << t.task;
+    EXPECT_EQ(t.parse_failures, 0);
+  }
+  EXPECT_TRUE(r.rows.empty());
+  EXPECT_FALSE(r.evaluator_note.empty());
+}
+
+TEST(EvaluateMeasurement, IgnoredConditionsCloseNothing) {
+  Fixture f(10);
+  StubAnswers stub(f.items, true);
+  const EvaluateReport r = evaluate_answers(f.in, stub, f.opts, f.instruct);
+  for (const TaskConsistency& t : r.tasks) {
+    EXPECT_EQ(t.recon.mean, t.recon_text.mean) << t.task;
+    EXPECT_EQ(t.gap_closed.mean, 0.0) << t.task;
+    EXPECT_LT(t.reproduced.mean, 0.5) << t.task;
+  }
+}
+
+TEST(EvaluateMeasurement, EvaluatorRowsOfCopiedCodesEqualTheReconstructionRow) {
+  Fixture f(40);
+  // A random evaluator of the trained layout, in the five files evaluate reads.
+  EvaluatorDims d;
+  d.word_dim = 8, d.text_hidden = 8, d.movement_hidden = 8, d.movement_latent = 8, d.motion_hidden = 8, d.embedding = 8;
+  torch::manual_seed(4);
+  T2mEvaluator net(kDim, d);
+  std::vector<std::string> words = {"sos", "eos", "unk", "a", "person", "does", "motion", "someone", "moves"};
+  std::vector<float> vectors(words.size() * 8);
+  SplitMix64 rng(9);
+  for (float& v : vectors) v = float(rng.uniform(-1, 1));
+  TextMotionEvaluator ev(net, std::vector<float>(kDim, 0.f), std::vector<float>(kDim, 1.f),
+                         WordVectors(words, vectors, 8), torch::kCPU);
+  f.in.evaluator = &ev;
+  f.opts.mm_texts = 4;
+  f.opts.mm_generations = 3;
+  f.opts.mm_pairs = 2;
+  f.opts.diversity_pairs = 20;
+  StubAnswers stub(f.items, false);
+  EvaluateReport r = evaluate_answers(f.in, stub, f.opts, f.instruct);
+  std::map<std::string, MotionRow> rows;
+  for (const auto& row : r.rows) rows[row.name] = row;
+  ASSERT_EQ(rows.size(), 7u);
+  // Copied codes for every pose task: their motions are the VQ-VAE's reconstruction.
+  for (const char* name : {"Text + initial pose", "Text + last pose", "Text + key poses"})
+    for (const char* m : {"FID", "R-Precision top-3", "MM-Dist", "Diversity"})
+      EXPECT_EQ(rows.at(name).metrics.at(m).mean, rows.at("VQ-VAE reconstruction").metrics.at(m).mean) << name << m;
+  EXPECT_GT(rows.at("Random codes").metrics.at("FID").mean, 0.0);
+  EXPECT_TRUE(rows.at("Text-only").metrics.count("MultiModality"));
+  EXPECT_FALSE(rows.at("Real motion").metrics.count("MultiModality"));
+  // Every prompt answered once per repeat, plus MultiModality's 4 texts x 3 per task.
+  EXPECT_EQ(stub.answered, 3 * 40 * 4 + 4 * 3 * 4);
+}
+
+TEST(ConditionMatch, AtItsPlace) {
+  const std::vector<int64_t> a = {5, 6, 7, 8, 9};
+  EXPECT_TRUE(reproduces_condition(TaskKind::Init, a, {5}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Init, a, {6}));
+  EXPECT_TRUE(reproduces_condition(TaskKind::Last, a, {9}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Last, a, {8}));
+  EXPECT_TRUE(reproduces_condition(TaskKind::Key, a, {5, 7, 9}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Key, a, {7, 5}));  // order matters
+  EXPECT_FALSE(reproduces_condition(TaskKind::Key, a, {5, 5}));
+  EXPECT_TRUE(reproduces_condition(TaskKind::Inbetween, a, {5, 9}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Inbetween, a, {5, 8}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Init, {}, {5}));
+}
+
+}  // namespace
+}  // namespace mg
