@@ -47,8 +47,8 @@ target_compile_definitions(mg_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
 add_library(mg_warnings INTERFACE)
 target_compile_options(mg_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter)
 
-# libtorch: every TU that includes <torch/torch.h> costs ~20 s here, so they share one
-# precompiled header. Components that use torch call mg_use_torch(<target>).
+# libtorch: every TU that includes <torch/torch.h> is slow to compile (figure: bench/README.md),
+# so they share one precompiled header. Components that use torch call mg_use_torch(<target>).
 add_library(mg_torch_pch STATIC ${CMAKE_SOURCE_DIR}/trainer/torch_pch.cpp)
 target_link_libraries(mg_torch_pch PUBLIC ${TORCH_LIBRARIES})
 target_compile_options(mg_torch_pch PUBLIC ${TORCH_CXX_FLAGS_LIST})
@@ -56,6 +56,13 @@ target_precompile_headers(mg_torch_pch PRIVATE <torch/torch.h>)
 function(mg_use_torch target)
   target_link_libraries(${target} PUBLIC ${TORCH_LIBRARIES})
   target_precompile_headers(${target} REUSE_FROM mg_torch_pch)
+  # An executable's sources default to -fPIE, with which gcc refuses the -fPIC header:
+  # compile them -fPIC like it (a PIE links from PIC objects).
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "EXECUTABLE")
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+    target_compile_options(${target} PRIVATE -fPIC)
+  endif()
 endfunction()
 
 # mg_component(NAME <lib>_<component> SOURCES... DEPS ...): a static library of one

@@ -31,7 +31,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # libtorch links libblas.so.3; make OpenBLAS (pthread) the active one, not the reference
-# BLAS, which is ~14x slower for matrix products.
+# BLAS, which is much slower for matrix products (figure: bench/README.md).
 openblas=/usr/lib/x86_64-linux-gnu/openblas-pthread/libblas.so.3
 if [ -e "$openblas" ] && command -v update-alternatives >/dev/null; then
   current=$(update-alternatives --query libblas.so.3-x86_64-linux-gnu 2>/dev/null | awk '/^Value:/{print $2}')

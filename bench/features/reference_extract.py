@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """NumPy baseline of the HumanML3D feature extraction, written from
-shared/spec/MOTION_FEATURES.md section 5 (float32 where upstream is float32, the
+docs/motion-representation.md#extraction (float32 where upstream is float32, the
 Gaussian smoothing in float64 with SciPy). Used by bench_features as the baseline.
 
 usage: reference_extract.py JOINTS.npy LENGTHS.npy OUT.npy
@@ -90,10 +90,11 @@ def extract(p):
     fwd /= np.linalg.norm(fwd)
     q0 = qbetween(fwd, np.array([0, 0, 1]))
     g = qrot(np.broadcast_to(q0, p.shape[:-1] + (4,)), p.astype(F32))
-    # 5.6 contacts (squared displacement, strict)
+    # contacts (squared displacement, strict), docs/motion-representation.md#foot-contacts
     disp = ((g[1:, FEET] - g[:-1, FEET]) ** 2).sum(-1)
     contacts = (disp < THRESHOLD).astype(F32)
-    # 5.7 root rotation: hip-sign quirk, Gaussian smoothing, r[0] = identity
+    # root rotation: hip-sign quirk, Gaussian smoothing, r[0] = identity
+    # (docs/motion-representation.md#root-rotation)
     across = (g[:, 1] - g[:, 2]) + (g[:, 17] - g[:, 16])
     across = across / np.sqrt((across ** 2).sum(-1))[:, None]
     fwd = np.cross(np.array([[0, 1, 0]]), across)
@@ -101,7 +102,7 @@ def extract(p):
     fwd = fwd / np.sqrt((fwd ** 2).sum(-1))[:, None]
     r = qbetween(fwd, np.tile([0, 0, 1], (len(fwd), 1)))
     r[0] = [1, 0, 0, 0]
-    # 5.8 local rotations
+    # local rotations (docs/motion-representation.md#local-rotations)
     loc = np.zeros(g.shape[:-1] + (4,), dtype=F32)
     for chain in CHAINS:
         rr = r
@@ -111,7 +112,8 @@ def extract(p):
             qb = qbetween(np.broadcast_to(RAW[b], d.shape), d)
             loc[:, b] = qmul(qinv(rr), qb)
             rr = qmul(rr, loc[:, b])
-    # 5.9, 5.10
+    # root channels, ric, velocities (docs/motion-representation.md#root-channels,
+    # #ric-positions-and-velocities)
     t = len(g)
     yaw = np.arcsin(qmul(r[1:], qinv(r[:-1]))[:, 2:3])
     lin = qrot(r[1:], g[1:, 0] - g[:-1, 0])[:, [0, 2]]

@@ -3,6 +3,4 @@
 add_executable(bench_generate bench_generate.cpp)
 target_link_libraries(bench_generate PRIVATE mg_trainer_generate mg_trainer_llama mg_warnings)
 mg_use_torch(bench_generate)
-set_target_properties(bench_generate PROPERTIES POSITION_INDEPENDENT_CODE OFF)
-target_compile_options(bench_generate PRIVATE -fPIC)
 mg_link_runtime(bench_generate)

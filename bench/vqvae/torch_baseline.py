@@ -1,5 +1,5 @@
 # PyTorch eager baseline of bench/vqvae: the same VQ-VAE (tests/trainer_vqvae/
-# vqvae_oracle.py, written from the spec) trained the way T2M-GPT's train_vq.py does
+# vqvae_oracle.py, written from docs/method.md#vq-vae) trained the way T2M-GPT's train_vq.py does
 # one step: EMA-reset quantizer forward, SmoothL1 recon + 0.02 commit + 0.5 velocity,
 # backward, torch.optim.AdamW. Prints "train_windows_per_s X" and "tokenize_clips_per_s Y".
 import os
@@ -15,7 +15,7 @@ from vqvae_oracle import VQVAE  # noqa: E402
 
 
 def ema_forward(q, x, mu=0.99):
-    """QuantizeEMAReset training forward (spec 2.2) on x (M, D)."""
+    """QuantizeEMAReset training forward (docs/method.md#quantizer) on x (M, D)."""
     k, d = q.codebook.shape
     codes = q.codes(x)
     xq = q.codebook[codes].clone()

@@ -1,5 +1,5 @@
-// Validation of a safetensors header (format: safetensors.h, spec: MOTIONGPT_REFERENCE.md
-// 4.3). Every number from the file is checked before it is used as a size or an offset,
+// Validation of a safetensors header (format: safetensors.h, docs/formats.md#safetensors).
+// Every number from the file is checked before it is used as a size or an offset,
 // so that whatever the bytes are, the result is either a tensor table whose spans lie
 // inside the file or an mg::Error naming the file and the tensor.
 #include <algorithm>

@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoint directories (DESIGN.md section 3):
+// Checkpoint directories (docs/formats.md#checkpoints):
 //   <root>/step-000100/{...files..., MANIFEST.json}   MANIFEST: file -> {bytes, sha256}
 //   <root>/LATEST                                     name of the newest complete one
 // save() writes into `step-000100.partial/`, fsyncs every file, writes MANIFEST.json,

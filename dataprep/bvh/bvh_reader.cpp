@@ -10,7 +10,7 @@
 namespace mg {
 namespace {
 
-constexpr double kTargetFps = 20.0;  // HumanML3D rate (MOTION_FEATURES 2.1)
+constexpr double kTargetFps = 20.0;  // HumanML3D rate (docs/motion-representation.md#conventions)
 
 // The file's frame rate: 1/frame_time, snapped to an integer within 0.1% (CMU writes
 // 0.0083333 for 1/120).

@@ -1,11 +1,13 @@
 #pragma once
-// BVH files -> mg::RawClip on the 22-joint HumanML3D/SMPL layout (MOTION_FEATURES 3.1):
-// parse, forward kinematics, joint map, units -> metres, resample to 20 fps, captions.
+// BVH files -> mg::RawClip on the 22-joint HumanML3D/SMPL layout
+// (docs/motion-representation.md#humanml3d-skeleton): parse, forward kinematics, joint map,
+// units -> metres, resample to 20 fps, captions.
 //
 // Joint map. A BVH skeleton is recognised by one of three profiles; the first whose joints
 // are all present is used. "lerp(A, B, w)" is the point (1-w)*A + w*B: it is used where
 // the BVH has two joints at one place (CMU's zero offsets) or none where SMPL has one, so
-// that no mapped bone has zero length (a zero bone makes the features NaN, 5.11).
+// that no mapped bone has zero length (a zero bone makes the features NaN,
+// docs/motion-representation.md#failure-cases).
 //
 // | j  | SMPL       | cmu_max (cgspeed 3dsMax: fixtures) | cmu_mb (cgspeed MotionBuilder) | smpl22 (bvh_writer.h) |
 // |----|------------|-------------------------------------|--------------------------------|----------------------|
@@ -34,13 +36,14 @@
 //
 // The 0.7 of spine2 follows the SMPL spacing spine1->spine2->spine3 (0.143 : 0.057 m).
 // Hands, fingers, thumbs, CMU's LHipJoint/lowerback/lowerneck and end sites are unused.
-// Feature extraction retargets every bone to the target length by its direction (5.2),
-// so the map only has to get directions right; positions keep the BVH's own lengths.
+// Feature extraction retargets every bone to the target length by its direction
+// (docs/motion-representation.md#retargeting), so the map only has to get directions right;
+// positions keep the BVH's own lengths.
 //
 // Units: metres = BVH units * scale; BvhOptions.scale = 0 picks the profile's default
 // (CMU: 0.056444 m/unit, the ASF scale (1/0.45)*2.54/100; smpl22: 1, metres). Axes: BVH
 // is Y-up by convention, as are the CMU files; positions are taken as they are (no
-// flooring or re-centring: `prepare` does that, MOTION_FEATURES 5.3-5.5).
+// flooring or re-centring: `prepare` does that, docs/motion-representation.md#floor-and-origin).
 //
 // Resampling to 20 fps: output frame k is at time k/20 s, k = 0 .. floor(duration*20)
 // with duration = (F-1)*frame_time; its positions are the linear interpolation of the FK

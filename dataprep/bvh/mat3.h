@@ -57,9 +57,10 @@ inline Mat3 axis_angle(const Vec3& u, double angle) {
           t * x * z - s * y, t * y * z + s * x, t * z * z + c};
 }
 
-// Minimal-arc ("swing") rotation taking direction a onto direction b (MOTION_FEATURES 2.2
-// between(), as a matrix). For antiparallel a, b any half turn about an axis orthogonal to
-// a is minimal; we pick one deterministically instead of returning NaN.
+// Minimal-arc ("swing") rotation taking direction a onto direction b (qbetween of
+// docs/motion-representation.md#quaternions-and-rotations, as a matrix). For antiparallel
+// a, b any half turn about an axis orthogonal to a is minimal; we pick one deterministically
+// instead of returning NaN.
 inline Mat3 between(const Vec3& a, const Vec3& b) {
   const Vec3 ua = normalized(a), ub = normalized(b);
   const Vec3 axis = cross(ua, ub);

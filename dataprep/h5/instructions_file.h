@@ -11,7 +11,8 @@
 //   /<split>/motion      (N) int32      index into codes.h5 /ids
 //   /<split>/caption     (N) int32      index into motions.h5 /captions
 //
-// Meaning (MOTIONGPT_REFERENCE.md 3.1-3.4; builder in dataprep/instruct/):
+// Meaning (docs/method.md#instruction-data; builder in dataprep/instruct/; layout
+// docs/formats.md#instructionsh5):
 //   - tokens of example i are tokens[offsets[i] : offsets[i+1]] =
 //     [bos_id] + encode(prompt + answer) + [eos_id]; the answer is the caption's codes
 //     as comma-separated decimals. No example is longer than max_seq_len (longer ones

@@ -1,6 +1,6 @@
 #pragma once
 // motions.h5 (written by `prepare`, read by vqvae-train, tokenize, instruct, evaluate).
-// Layout, version 1 (DESIGN.md section 3; spec page docs in README "File formats"):
+// Layout, version 1 (docs/formats.md#motionsh5):
 //   attrs  format="motiongpt.motions", version=1, dataset, fps, joints, feature_dim,
 //          stats ("dataset"|"meta"|"file": which statistics /mean,/std hold),
 //          inputs_sha256 (JSON object path -> sha256), config,

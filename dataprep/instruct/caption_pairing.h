@@ -4,9 +4,9 @@
 // spans honoured, a caption of the time span [t0, t1) s is paired with the codes of that
 // span only:
 //   begin = floor((t0*fps - start) / downsample), end = floor((t1*fps - start) / downsample)
-// clamped to [0, L] (for start = 0 this is the spec's codes[floor(t0*fps/4) :
-// floor(t1*fps/4)]). A 0,0 span means the whole clip. A span caption with fewer than
-// min_span_codes codes is not used. With spans ignored (the reference), every caption
+// clamped to [0, L] (for start = 0 this is codes[floor(t0*fps/4) : floor(t1*fps/4)],
+// docs/method.md#caption-pairing). A 0,0 span means the whole clip. A span caption with fewer
+// than min_span_codes codes is not used. With spans ignored (the reference), every caption
 // of the clip gets the whole sequence.
 #include <cstdint>
 #include <vector>

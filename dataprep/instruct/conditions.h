@@ -1,5 +1,5 @@
 #pragma once
-// The motion-token condition of each task (MOTIONGPT_REFERENCE.md 3.1, 3.4):
+// The motion-token condition of each task (docs/method.md#tasks-and-conditions):
 //   t2m        none
 //   init       the first N codes (N = init_codes, 1 in the reference)
 //   last       the last N codes (N = last_codes)

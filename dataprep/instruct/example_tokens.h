@@ -1,5 +1,5 @@
 #pragma once
-// Token sequence of one example (MOTIONGPT_REFERENCE.md 3.3):
+// Token sequence of one example (docs/method.md#token-sequences):
 //   tokens     = [BOS] + encode(prompt + answer) + [EOS]   (one string, as the reference)
 //   prompt_len = len([BOS] + encode(prompt))               (what generation feeds the model)
 // SentencePiece may merge characters across the prompt/answer boundary, and then

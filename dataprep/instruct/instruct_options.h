@@ -1,7 +1,8 @@
 #pragma once
 // `instruct:` — codes.h5 + captions -> tokenized instruction data (instructions.h5).
-// Defaults reproduce the reference (MOTIONGPT_REFERENCE.md section 3) except where the
-// reference has a defect: caption time spans are honoured (spans: honour).
+// Defaults reproduce the reference (docs/method.md#instruction-data) except where the
+// reference has a defect (docs/method.md#reference-defects-not-copied): caption time spans
+// are honoured (spans: honour).
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // The text of an instruction example, exactly as the reference writes it
-// (MOTIONGPT_REFERENCE.md 3.1-3.2, 3.4): per-task instruction sentences, the input
+// (docs/method.md#prompt-template): per-task instruction sentences, the input
 // "{caption}<Motion Token>{codes}</Motion Token>", the Alpaca template, and the answer
 // (codes as comma-separated decimals). Changing any byte here changes what the model
 // learns: bump kTemplateVersion.

@@ -35,7 +35,8 @@ std::vector<std::string> split_hash(const std::string& s) {
 double parse_seconds(const std::string& text, const std::string& file, int64_t row,
                      const char* field) {
   std::string t = strip(text);
-  if (t == "nan" || t == "NaN") return 0.0;  // spec 9.3: a nan start/end is 0.0
+  // A nan start/end is 0.0 (docs/motion-representation.md#dataset-layout).
+  if (t == "nan" || t == "NaN") return 0.0;
   errno = 0;
   char* end = nullptr;
   double v = std::strtod(t.c_str(), &end);

@@ -1,5 +1,5 @@
 #pragma once
-// HumanML3D / KIT-ML caption files `texts/<id>.txt` (MOTION_FEATURES.md 9.3): one
+// HumanML3D / KIT-ML caption files `texts/<id>.txt` (docs/motion-representation.md#dataset-layout): one
 // caption per line, `caption#tokens#start#end`, split on '#' after stripping the line;
 // exactly 4 fields. start/end are seconds (Python str(float)); `0.0#0.0` means the whole
 // clip; a `nan` start or end counts as 0.0. Blank lines are skipped.
@@ -21,7 +21,7 @@ Caption parse_caption_line(const std::string& line, const std::string& file, int
 std::vector<Caption> read_caption_file(const std::string& path);
 
 // The feature rows a caption covers at `fps`: [floor(fps*start), floor(fps*end)) clamped
-// to [0, rows] (the spec's slicing), or [0, rows) for a whole-clip caption.
+// to [0, rows] (the reference loaders' slicing), or [0, rows) for a whole-clip caption.
 struct RowSpan {
   int64_t begin = 0, end = 0;
   int64_t length() const { return end > begin ? end - begin : 0; }

@@ -1,8 +1,8 @@
 #pragma once
 // Telling a missing per-clip file from one that is there but cannot be read. The
-// HumanML3D loaders skip ids whose file is absent (MOTION_FEATURES.md 9.2), so a missing
-// file is a counted warning; an entry that exists but is not a readable regular file (a
-// directory named x.npy, a dangling symlink, no read permission) is a fatal error, since
+// HumanML3D loaders skip ids whose file is absent (docs/motion-representation.md#dataset-layout),
+// so a missing file is a counted warning; an entry that exists but is not a readable regular file
+// (a directory named x.npy, a dangling symlink, no read permission) is a fatal error, since
 // it means the dataset is damaged rather than smaller.
 #include <string>
 #include <vector>

@@ -2,8 +2,8 @@
 // The TMR KIT-ML annotation file (fixtures/kit/tmr_kitml_annotations.json, MIT): a JSON
 // object id -> {"path": AMASS path, "duration": seconds, "annotations": [{"seg_id",
 // "text", "start", "end"}]}. Its spans cover the whole clip (start 0, end = duration,
-// check C-24); such a span is stored as the dataset's whole-clip marker 0.0#0.0, any
-// other span is kept in seconds.
+// check C-24, docs/motion-representation.md#checks); such a span is stored as the dataset's
+// whole-clip marker 0.0#0.0, any other span is kept in seconds.
 #include <map>
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
-// 5.3 floor, 5.4 XZ origin, 5.5 initial facing. Positions stay float64 up to the facing
-// rotation; the facing quaternion and the rotated positions G are float32, as upstream
-// (qbetween_np / qrot_np go through float32 tensors).
+// Floor, XZ origin, initial facing (docs/motion-representation.md#floor-and-origin,
+// #initial-facing). Positions stay float64 up to the facing rotation; the facing quaternion and the
+// rotated positions G are float32, as upstream (qbetween_np / qrot_np go through float32 tensors).
 #include <algorithm>
 #include <cmath>
 

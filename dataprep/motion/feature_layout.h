@@ -1,6 +1,6 @@
 #pragma once
 // Column layout of the (rows, 12J - 1) feature rows for a general joint count J
-// (MOTION_FEATURES.md section 4): root yaw step [0], root linear velocity [1, 2],
+// (docs/motion-representation.md#feature-layout): root yaw step [0], root linear velocity [1, 2],
 // root height [3], ric 3(J-1), rot 6(J-1), vel 3J, contacts 4.
 #include <array>
 

@@ -1,4 +1,4 @@
-// 5.6 foot contacts, 5.8 local rotations, 5.9 root channels, 5.10 ric / vel and the
+// Foot contacts, local rotations, root channels, ric / vel (docs/motion-representation.md#extraction) and the
 // concatenation of one feature row per frame step. All float32, as upstream.
 #include <cassert>
 #include <cmath>
@@ -22,9 +22,10 @@ inline float contact(const float* g0, const float* g1, int j, double threshold) 
   return double(dx * dx + dy * dy + dz * dz) < threshold ? 1.f : 0.f;
 }
 
-// qbetween(raw, d) for a rest direction raw = sign * e_axis (every raw of section 3 is a
-// signed unit axis). The general formula's products with the zero components of raw are
-// exact zeros, so this gives the same floats while skipping them.
+// qbetween(raw, d) for a rest direction raw = sign * e_axis (every raw of
+// docs/motion-representation.md#skeletons is a signed unit axis). The general formula's products
+// with the zero components of raw are exact zeros, so this gives the same floats while skipping
+// them.
 inline Quat<float> between_axis(int axis, float sign, Vec3<float> d) {
   Vec3<float> v;
   float dotp;

@@ -1,6 +1,6 @@
-// The extraction pipeline of 5.1: retarget -> floor/origin/facing -> root rotations ->
-// rows. Input checks up front; NaN that upstream would write for a degenerate pose is
-// turned into an error naming the clip and the first frame affected.
+// The extraction pipeline (docs/motion-representation.md#extraction): retarget ->
+// floor/origin/facing -> root rotations -> rows. Input checks up front; NaN that upstream would
+// write for a degenerate pose is turned into an error naming the clip and the first frame affected.
 #include "dataprep/motion/features.h"
 
 #include <cmath>
@@ -106,7 +106,7 @@ void FeatureExtractor::run(const T* joints, int64_t values, int64_t frames, floa
   if (bad >= 0)
     throw degenerate(id, bad, "the facing direction from hips and shoulders is undefined");
   assemble_rows(global_.data(), root_rot_.data(), frames, sk_, out);
-  // Given finite G and r, only between() of 5.8 (rot group) and asin() of a heading step
+  // Given finite G and r, only between() of the local rotations (rot group) and asin() of a heading step
   // of about 180 degrees in one frame (dim 0) can still produce NaN.
   const FeatureLayout L = FeatureLayout::for_joints(sk_.joints);
   bad = first_nonfinite(out, frames - 1, L.dim, L.rot, L.vel - L.rot);

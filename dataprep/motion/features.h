@@ -1,5 +1,5 @@
 #pragma once
-// HumanML3D / KIT-ML feature extraction (MOTION_FEATURES.md section 5), quirks included.
+// HumanML3D / KIT-ML feature extraction (docs/motion-representation.md#extraction), quirks included.
 // Joints (T, J, 3) -> features (T-1, 12J-1). Plain C++ on contiguous arrays, no torch.
 #include <array>
 #include <cstdint>

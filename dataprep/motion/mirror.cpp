@@ -1,4 +1,4 @@
-// Section 7: x negation + left/right swap on raw joints.
+// Mirroring (docs/motion-representation.md#mirroring): x negation + left/right swap on raw joints.
 #include "dataprep/motion/mirror.h"
 
 #include <utility>

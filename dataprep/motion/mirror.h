@@ -1,5 +1,5 @@
 #pragma once
-// Mirroring of raw joints (MOTION_FEATURES.md section 7), done before extraction: negate
+// Mirroring of raw joints (docs/motion-representation.md#mirroring), done before extraction: negate
 // x of every joint, then swap the left/right joint indices. Features of the mirror are
 // made by re-running the extraction (there is no exact feature-space mirror).
 #include <array>
@@ -11,7 +11,7 @@ namespace mg {
 
 // Left/right pairs for raw arrays of `joints` joints per frame:
 //   21 -> KIT-ML MMM pairs (LS/RS, LE/RE, LW/RW, LH/RH, LK/RK, LA/RA, LMrot/RMrot, LF/RF),
-//         by name: the KIT mirroring code itself is not public (spec section 13);
+//         by name: the KIT mirroring code itself is not public;
 //   22 or 24 -> the 8 SMPL body pairs (1-2, 4-5, 7-8, 10-11, 13-14, 16-17, 18-19, 20-21);
 //   52 -> body pairs plus the SMPL-H hands paired finger k with finger k (22+i <-> 37+i).
 // Throws mg::Error (BadInput) for any other joint count.

@@ -1,7 +1,7 @@
 #pragma once
-// Quaternion and rotation helpers of MOTION_FEATURES.md section 2, header-only so the
-// extraction loops inline them. Quaternions are (w, x, y, z), Hamilton product; the
-// templates run in float (the upstream float32 path) or double. No function
+// Quaternion and rotation helpers (docs/motion-representation.md#quaternions-and-rotations),
+// header-only so the extraction loops inline them. Quaternions are (w, x, y, z), Hamilton product;
+// the templates run in float (the upstream float32 path) or double. No function
 // renormalizes except between(), exactly as upstream.
 #include <cmath>
 

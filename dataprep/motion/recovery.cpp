@@ -1,4 +1,5 @@
-// Section 6: root integration, recover_from_ric, recover_from_rot (float32 like upstream).
+// Recovery (docs/motion-representation.md#recovery): root integration, recover_from_ric,
+// recover_from_rot (float32 like upstream).
 #include "dataprep/motion/recovery.h"
 
 #include <cmath>
@@ -67,7 +68,8 @@ std::vector<float> recover_from_rot(const float* f, int64_t rows, int dim, const
   std::vector<float> out(size_t(rows * J * 3));
   for (int64_t t = 0; t < rows; ++t) {
     const float* q = &root.quat[4 * t];
-    // M_root = mat(q[t]) itself, not its inverse (6.3; consistent with 5.8).
+    // M_root = mat(q[t]) itself, not its inverse (docs/motion-representation.md#recover_from_rot;
+    // consistent with the local rotations).
     const Mat3<float> root_m = quat_to_matrix(Quat<float>{q[0], q[1], q[2], q[3]});
     float* o = &out[size_t(t * J * 3)];
     for (int c = 0; c < 3; ++c) o[c] = root.pos[3 * t + c];

@@ -1,5 +1,5 @@
 #pragma once
-// Positions from features (MOTION_FEATURES.md section 6).
+// Positions from features (docs/motion-representation.md#recovery).
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -8,10 +8,10 @@
 
 namespace mg {
 
-// 6.1 recover_root_rot_pos: the root yaw q[t] = (cos a[t], 0, sin a[t], 0) with a the
-// running sum of dim 0 (a[0] = 0), and the root position p[t] integrated from dims 1-2
-// (un-rotated with q[t]*), p[t].y = dim 3. Float32 arithmetic; the running sums
-// accumulate in double like torch.cumsum on CPU.
+// recover_root_rot_pos (docs/motion-representation.md#root-integration): the root yaw
+// q[t] = (cos a[t], 0, sin a[t], 0) with a the running sum of dim 0 (a[0] = 0), and the root
+// position p[t] integrated from dims 1-2 (un-rotated with q[t]*), p[t].y = dim 3. Float32
+// arithmetic; the running sums accumulate in double like torch.cumsum on CPU.
 struct RecoveredRoot {
   std::vector<float> quat;   // (rows, 4) q[t], (w, x, y, z)
   std::vector<float> pos;    // (rows, 3) p[t]

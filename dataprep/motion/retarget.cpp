@@ -1,7 +1,7 @@
-// 5.2 "uniform skeleton", closed form: each bone keeps its per-frame direction and gets
-// the target length; the root is scaled about the world origin by a factor taken from
-// frame 0's two scale bones. (Upstream does IK + FK; the root rotation cancels, so the
-// result is this closed form up to float32 rounding.)
+// "uniform skeleton" (docs/motion-representation.md#retargeting), closed form: each bone keeps its
+// per-frame direction and gets the target length; the root is scaled about the world origin by a
+// factor taken from frame 0's two scale bones. (Upstream does IK + FK; the root rotation cancels,
+// so the result is this closed form up to float32 rounding.)
 #include <cassert>
 #include <cmath>
 

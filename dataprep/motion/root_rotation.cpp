@@ -1,6 +1,6 @@
-// 5.7: root rotation r[t] from the across vector (hip-sign quirk), forward smoothed over
-// time with SciPy's gaussian_filter1d(sigma=20, mode="nearest") in float64, then
-// between(fwd, +Z) in float32, and r[0] forced to the identity (quirk).
+// Root rotation r[t] (docs/motion-representation.md#root-rotation) from the across vector (hip-sign
+// quirk), forward smoothed over time with SciPy's gaussian_filter1d(sigma=20, mode="nearest") in
+// float64, then between(fwd, +Z) in float32, and r[0] forced to the identity (quirk).
 #include <algorithm>
 #include <cmath>
 

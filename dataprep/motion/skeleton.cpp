@@ -1,4 +1,4 @@
-// Skeleton constants of MOTION_FEATURES.md section 3 and the target offsets of 5.2.
+// Skeleton constants and target offsets (docs/motion-representation.md#skeletons, #retargeting).
 #include "dataprep/motion/skeleton.h"
 
 #include <cmath>
@@ -46,7 +46,8 @@ Skeleton make_kit() {
            {kR, 0, 0}, down, down, fwd,  fwd};
   s.chains = {{0, 11, 12, 13, 14, 15}, {0, 16, 17, 18, 19, 20}, {0, 1, 2, 3, 4},
               {3, 5, 6, 7}, {3, 8, 9, 10}};
-  // Upstream slot labels disagree with the MMM names (3.2); only the indices matter.
+  // Upstream slot labels disagree with the MMM names
+  // (docs/motion-representation.md#kit-ml-skeleton); only the indices matter.
   s.face_joints = {11, 16, 5, 8};
   s.foot_left = {19, 20};
   s.foot_right = {14, 15};
@@ -93,7 +94,8 @@ std::vector<std::array<double, 3>> target_offsets(const Skeleton& sk,
 }
 
 const std::vector<std::array<double, 3>>& humanml3d_target_offsets() {
-  // Bone lengths of table 3.1: |S[j] - S[parent(j)]| of clip 000021, frame 0 (metres).
+  // Bone lengths (docs/motion-representation.md#humanml3d-skeleton): |S[j] - S[parent(j)]| of clip
+  // 000021, frame 0 (metres).
   static const std::vector<std::array<double, 3>> off = [] {
     const double len[22] = {0,           0.103073968, 0.109883368, 0.131568243, 0.393623201,
                             0.390188226, 0.143190215, 0.432433081, 0.425643345, 0.057364735,

@@ -1,5 +1,5 @@
 #pragma once
-// Skeleton constants of the two datasets (MOTION_FEATURES.md section 3): parents, rest
+// Skeleton constants of the two datasets (docs/motion-representation.md#skeletons): parents, rest
 // directions ("raw"), kinematic chains in processing order, face joints, foot joints,
 // contact threshold, scale bones, fps. Plain data: no allocation after start-up.
 #include <array>
@@ -31,10 +31,11 @@ const Skeleton& kit_skeleton();
 const Skeleton& skeleton_by_name(const std::string& name);
 
 // Target offsets (J, 3): offset[j] = len[j] * raw[j] with len from a target frame
-// `target` (J, 3) of the dataset's target skeleton (MOTION_FEATURES 5.2).
+// `target` (J, 3) of the dataset's target skeleton (docs/motion-representation.md#retargeting).
 std::vector<std::array<double, 3>> target_offsets(const Skeleton& sk,
                                                   const std::vector<double>& target);
-// HumanML3D's target offsets (from clip 000021 frame 0; the bone lengths of table 3.1).
+// HumanML3D's target offsets (from clip 000021 frame 0; the bone lengths of
+// docs/motion-representation.md#humanml3d-skeleton).
 const std::vector<std::array<double, 3>>& humanml3d_target_offsets();
 
 }  // namespace mg

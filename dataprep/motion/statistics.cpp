@@ -1,5 +1,6 @@
-// Section 8: dataset Mean/Std (population std, group-averaged, NaN clips skipped), the
-// meta convention (/25 on root and contact groups), normalize / denormalize.
+// Statistics (docs/motion-representation.md#statistics): dataset Mean/Std (population std,
+// group-averaged, NaN clips skipped), the meta convention (/25 on root and contact groups),
+// normalize / denormalize.
 #include "dataprep/motion/statistics.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 #pragma once
-// Feature normalization statistics (MOTION_FEATURES.md section 8).
+// Feature normalization statistics (docs/motion-representation.md#statistics).
 // Dataset statistics: column mean and population std (ddof 0) over all rows of all
 // clips, the std replaced by its average within each of the 7 groups; clips with a
 // non-finite value are skipped. Meta ("evaluator") statistics: the dataset std divided
@@ -48,7 +48,8 @@ class FeatureStatsAccumulator {
 FeatureStats dataset_statistics(const std::vector<const float*>& clips,
                                 const std::vector<int64_t>& rows, int dim);
 
-// Meta statistics of 8.2: mean unchanged, std / (feat_bias²) on dims 0-3 and contacts.
+// Meta statistics (docs/motion-representation.md#meta-convention): mean unchanged, std /
+// (feat_bias²) on dims 0-3 and contacts.
 FeatureStats meta_statistics(const FeatureStats& dataset, double feat_bias = 5.0);
 
 // z = (x - mean) / std in double, stored as float; in place on (rows, dim).

@@ -34,7 +34,8 @@ NpyArray read_npy(const std::string& path);
 // values read as that quantity. `what` names the quantity ("joint positions").
 NpyArray read_npy_real(const std::string& path, const std::string& what);
 // Float32 view of a floating-point array: converts <f8 to float32 (lossless for
-// HumanML3D files, check C-01); an integer array is refused as by read_npy_real.
+// HumanML3D files, check C-01 of docs/motion-representation.md#checks); an integer array is
+// refused as by read_npy_real.
 std::vector<float> read_npy_f32(const std::string& path, std::vector<int64_t>* shape = nullptr);
 
 // Writes atomically; dtype "<f4" or "<f8" for floats, "<i8" for write_npy_i64.

@@ -1,6 +1,6 @@
 #pragma once
 // Captions of a mirror copy (`M` ids): left and right swap, and so do the turning
-// senses. HumanML3D's own replacement list is not public (MOTION_FEATURES.md section 7),
+// senses. HumanML3D's own replacement list is not public (docs/motion-representation.md#mirroring),
 // so this is our rule, applied word by word (case kept, punctuation untouched):
 //   left <-> right, leftward(s) <-> rightward(s), clockwise <-> counterclockwise
 //   (counter-clockwise and anticlockwise/anti-clockwise become clockwise).

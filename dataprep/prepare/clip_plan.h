@@ -1,5 +1,5 @@
 #pragma once
-// The loader conventions of MOTION_FEATURES.md section 10 applied once, in `prepare`:
+// The loader conventions (docs/motion-representation.md#loader-conventions) applied once, in `prepare`:
 //   1. clip filter min_len <= R < max_len (R = feature rows; min_len 0 = the dataset's
 //      default, 40 HumanML3D / 24 KIT) — a clip outside is dropped with its captions;
 //   2. segment captions (non-zero start/end) are kept, with their spans in seconds, only

@@ -1,4 +1,4 @@
-// The HumanML3D / KIT-ML folder layout (MOTION_FEATURES.md 9.2):
+// The HumanML3D / KIT-ML folder layout (docs/motion-representation.md#dataset-layout):
 //   <root>/train.txt val.txt test.txt       split lists (the clips prepare reads)
 //   <root>/joints/<id>.npy                  input: joints   (T, J, 3) <f4/<f8
 //   <root>/new_joint_vecs/<id>.npy          input: features (R, D) <f4/<f8

@@ -1,5 +1,5 @@
 #pragma once
-// Mean/Std of motions.h5 (MOTION_FEATURES.md section 8): the dataset convention (column
+// Mean/Std of motions.h5 (docs/motion-representation.md#statistics): the dataset convention (column
 // mean, population std averaged within the 7 groups, over every kept clip incl. mirrors)
 // and the evaluator "meta" convention (root and contact groups / 25) are both stored;
 // /mean and /std are the one data.stats chooses, or the .npy files data.mean_file /

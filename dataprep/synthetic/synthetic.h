@@ -1,5 +1,5 @@
 #pragma once
-// A procedural, deterministic motion dataset for the demo and the tests (issue 2).
+// A procedural, deterministic motion dataset for the demo and the tests.
 //
 // Ten action families: walk, run, jump, turn, sidestep, wave, squat, kick, punch, raise
 // arms. Each clip draws parameters (direction, speed, repetitions, side, turn angle, ...)
@@ -14,10 +14,11 @@
 // walks forward slowly", "someone waves with the left hand three times". Small continuous
 // jitter (speed +-8%, jump height, step length, wave rate) is not captioned.
 //
-// Left is the body's +X when it faces +Z (MOTION_FEATURES 2.1); "turns left" raises the
-// heading. Start heading and position are random and not captioned (prepare removes them).
-// Speed: 29k clips (HumanML3D size, 2.6M frames) take about 1.5 s of one core. Held all at
-// once they take ~1.4 GB of doubles: stream with synthetic_clip() for large runs.
+// Left is the body's +X when it faces +Z (docs/motion-representation.md#conventions); "turns
+// left" raises the heading. Start heading and position are random and not captioned (prepare
+// removes them). 29k clips (HumanML3D size, 2.6M frames) are generated in seconds on one core
+// (bench/README.md). Held all at once they take ~1.4 GB of doubles: stream with
+// synthetic_clip() for large runs.
 #include <map>
 #include <string>
 #include <vector>

@@ -12,7 +12,7 @@ namespace {
 
 struct Rest {
   std::array<int, kJ> parent;
-  std::array<rot3::Vec3, kJ> offset;  // target length (table 3.1) * rest direction
+  std::array<rot3::Vec3, kJ> offset;  // target length (HumanML3D skeleton table) * rest direction
 };
 
 const Rest& rest() {

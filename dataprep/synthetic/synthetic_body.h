@@ -15,7 +15,7 @@ namespace mg::synth {
 constexpr double kFps = 20.0;
 constexpr int kJ = 22;
 
-// SMPL joint indices used by the motion builders (MOTION_FEATURES 3.1).
+// SMPL joint indices used by the motion builders (docs/motion-representation.md#humanml3d-skeleton).
 enum Joint : int {
   kPelvis = 0, kLHip = 1, kRHip = 2, kSpine1 = 3, kLKnee = 4, kRKnee = 5, kSpine2 = 6,
   kLAnkle = 7, kRAnkle = 8, kSpine3 = 9, kLFoot = 10, kRFoot = 11, kNeck = 12,

@@ -7,7 +7,7 @@ namespace mg::synth {
 namespace {
 
 // Random start: heading and ground position do not appear in captions (prepare
-// canonicalizes them away, MOTION_FEATURES 5.4-5.5).
+// canonicalizes them away, docs/motion-representation.md#floor-and-origin, #initial-facing).
 void random_start(Rng& rng, Pose* p) {
   p->heading = rng.uniform(-M_PI, M_PI);
   p->x = rng.uniform(-1, 1);

@@ -29,6 +29,10 @@ void bind(Binder& b, FinetuneOptions& o) {
   b.field("log_every", o.log_every).min(int64_t(1));
   b.field("checkpoint_every", o.checkpoint_every).min(int64_t(0));
   b.field("keep_last", o.keep_last).min(1);
+  b.field("eval_every", o.eval_every).min(int64_t(0));
+  b.field("eval_items", o.eval_items).min(int64_t(1));
+  b.field("best_metric", o.best_metric)
+      .one_of({"val_loss", "val_reproduced", "val_gap_closed", "val_r_precision_top3"});
   b.field("resume", o.resume);
   b.field("allow_resume_mismatch", o.allow_resume_mismatch);
 }

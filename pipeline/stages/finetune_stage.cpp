@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/file_digest_cache.h"
 #include "core/log.h"
+#include "pipeline/stages/finetune_check.h"
 #include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
@@ -31,7 +32,7 @@ const std::vector<std::string>& finetune_excluded_keys() {
       "finetune.output",    "finetune.ranks",       "finetune.mpirun",
       "finetune.val_every", "finetune.val_examples", "finetune.log_every",
       "finetune.checkpoint_every", "finetune.keep_last", "finetune.resume",
-      "finetune.allow_resume_mismatch"};
+      "finetune.allow_resume_mismatch", "finetune.eval_every", "finetune.eval_items", "finetune.best_metric"};
   return keys;
 }
 
@@ -63,6 +64,7 @@ FinetuneJob make_job(const Config& c, const StageArgs& args) {
   job.seed = c.run.seed;
   job.config_yaml = dump_config(c);
   job.fingerprint = result_fingerprint(c, job.instructions_path);
+  job.check = make_generation_check(c);
   return job;
 }
 
@@ -110,7 +112,9 @@ Stage make_finetune_stage() {
   s.flags = {{"resume", "auto | never | a checkpoint directory (default: finetune.resume)", true, ""},
              {"allow-resume-mismatch", "resume even if the world size or the config differ", false, ""}};
   s.inputs = [](const Config& c) {
-    return std::vector<std::string>{c.in_work_dir(c.finetune.instructions), model_dir_of(c)};
+    std::vector<std::string> in = {c.in_work_dir(c.finetune.instructions), model_dir_of(c)};
+    for (const auto& p : generation_check_inputs(c)) in.push_back(p);
+    return in;
   };
   s.outputs = [](const Config& c) { return std::vector<std::string>{output_dir_of(c) + "/adapter"}; };
   s.run = run_finetune_stage;

@@ -1,6 +1,6 @@
 // Interoperability against an independent writer/reader: python3 assembles and parses
 // safetensors files by hand from the format description (struct + json, the byte
-// layout of MOTIONGPT_REFERENCE.md 4.3), so neither side shares code with ours.
+// layout of docs/formats.md#safetensors), so neither side shares code with ours.
 #include <gtest/gtest.h>
 
 #include <cmath>

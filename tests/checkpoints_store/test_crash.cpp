@@ -60,7 +60,8 @@ TEST(CheckpointCrash, KilledInsideWriteFiles) {
 }
 
 // Child: saves steps first, first+1, ... (keep_last 2) and reports each finished save on
-// `fd`. Killed at a pseudo-random moment (0-400 ms; a save costs tens of ms in fsyncs); each trial continues the same store.
+// `fd`. Killed at a pseudo-random moment (0-400 ms, longer than a save's fsyncs); each trial
+// continues the same store.
 [[noreturn]] void save_forever(const std::string& root, int64_t first, int fd) {
   CheckpointStore store(root, 2);
   for (int64_t step = first; step < first + 100000; ++step) {

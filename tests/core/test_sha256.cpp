@@ -23,7 +23,8 @@ TEST(Sha256, StreamingEqualsOneShot) {
   EXPECT_EQ(h.hex(), sha256_hex(data));
 }
 
-// The fixture's checksum as listed in fixtures/PROVENANCE.md (check C-01).
+// The fixture's checksum as listed in the fixtures' PROVENANCE.md (check C-01,
+// docs/motion-representation.md#checks).
 TEST(Sha256, FixtureFile) {
   MG_REQUIRE_FIXTURES();
   EXPECT_EQ(sha256_file(test::fixture("humanml3d/new_joint_vecs/012314.npy")),

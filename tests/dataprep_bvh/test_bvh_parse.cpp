@@ -30,7 +30,7 @@ TEST(BvhParse, CmuFixturesHaveTheDocumentedShape) {
     EXPECT_EQ(m.values.size(), static_cast<size_t>(f.frames) * 96) << f.file;
     EXPECT_EQ(m.joints[0].name, "Hips");
     EXPECT_EQ(m.joints[0].channels.size(), 6u);
-    // Mixed orders: legs Z-Y-X, arms Z-X-Y (PROVENANCE notes).
+    // Mixed orders: legs Z-Y-X, arms Z-X-Y (the fixtures' PROVENANCE.md).
     const BvhJoint& hip = m.joints[m.find("LeftHip")];
     const BvhJoint& elbow = m.joints[m.find("LeftElbow")];
     EXPECT_EQ(hip.channels[1], BvhChannel::Yrotation);

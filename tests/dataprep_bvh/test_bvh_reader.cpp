@@ -80,7 +80,7 @@ TEST(BvhReader, FeetTouchTheFloorAndTheWalkTravels) {
 TEST(BvhReader, CmuClipsGoThroughFeatureExtraction) {
   MG_REQUIRE_FIXTURES();
   // The joint map leaves no zero or antiparallel bone that would make the features NaN
-  // (MOTION_FEATURES 5.11); the walk moves forward in the facing frame (dim 2).
+  // (docs/motion-representation.md#failure-cases); the walk moves forward in the facing frame (dim 2).
   for (const char* file : {"bvh/cmu_131_01.bvh", "bvh/cmu_131_02.bvh", "bvh/cmu_131_03.bvh"}) {
     const RawClip c = read_bvh_clip(test::fixture(file));
     const ExtractedMotion m = extract_features(c.positions, c.frames, humanml3d_skeleton(),

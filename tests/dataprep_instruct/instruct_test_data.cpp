@@ -106,7 +106,7 @@ std::vector<int16_t> parse_codes(const std::string& s) {
   }
 }
 
-// The codes a caption covers, from the spec's rule (0,0 = whole clip).
+// The codes a caption covers, by the rule of docs/method.md#caption-pairing (0,0 = whole clip).
 std::vector<int16_t> expected_codes(const InstructData& d, int32_t seq, int32_t caption) {
   const MotionsFile& m = d.motions;
   const CodesFile& c = d.codes;

@@ -30,7 +30,8 @@ InstructPaths write_instruct_data(const InstructData& data, const std::string& d
 
 // Decodes every example of `file` with `tokenizer` and checks BOS/EOS framing, that the
 // prompt ends in "### Response:", the caption, the condition of each task, and that the
-// parsed answer equals the source codes of its caption's span (spec rule, computed here).
+// parsed answer equals the source codes of its caption's span (docs/method.md#caption-pairing,
+// computed here).
 void check_round_trip(const InstructData& data, const InstructionsFile& file,
                       const Tokenizer& tokenizer);
 

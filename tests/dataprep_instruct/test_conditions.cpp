@@ -1,4 +1,4 @@
-// Conditions (spec 3.1, 3.4): first/last N codes, key = K uniform in [3,5] positions
+// Conditions (docs/method.md#tasks-and-conditions): first/last N codes, key = K uniform in [3,5] positions
 // without replacement in temporal order, in-between = first + last; seeded draws.
 #include <map>
 #include <set>

@@ -39,7 +39,8 @@ TEST(InstructFiles, StatsReportAddsUp) {
     EXPECT_EQ(s.at("tokens").at("max").as_int(), max_len);
     for (const Json& n : s.at("token_histogram").at("counts").as_array()) hist += n.as_int();
     EXPECT_EQ(hist, d.examples());
-    // LLaMA digits: a code is 1-3 digit tokens plus a comma (spec: about 3.8 per code).
+    // LLaMA digits: a code is 1-3 digit tokens plus a comma (about 3.8 per code,
+    // docs/method.md#token-sequences).
     const double tpc = s.at("tokens_per_code").as_double();
     EXPECT_GT(tpc, 3.0);
     EXPECT_LT(tpc, 4.0);

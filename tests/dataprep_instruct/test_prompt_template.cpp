@@ -1,6 +1,7 @@
 // The rendered text of every task, byte for byte against literal text written from
-// MOTIONGPT_REFERENCE.md 3.1 (instructions, input format), 3.2 (Alpaca template, no
-// trailing space or newline after "### Response:", answer appended directly) and 3.4.
+// docs/method.md#tasks-and-conditions (instructions, input format) and #prompt-template
+// (Alpaca template, no trailing space or newline after "### Response:", answer appended
+// directly).
 #include "dataprep/instruct/prompt_template.h"
 #include "tests/common/test_env.h"
 

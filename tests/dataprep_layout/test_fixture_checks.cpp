@@ -1,5 +1,5 @@
 // Checks C-22 (split lists), C-23 (caption file) and C-24 (KIT annotations) of
-// MOTION_FEATURES.md section 12, on the real fixtures, through the layout readers.
+// docs/motion-representation.md#checks, on the real fixtures, through the layout readers.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -118,7 +118,7 @@ TEST(FixtureChecks, C24_KitAnnotations) {
   EXPECT_DOUBLE_EQ(longest, 89.458);
   EXPECT_EQ(ann.at("00001").path, "KIT/4/WalkingStraightForward01_poses");
   EXPECT_EQ(ann.at("00001").captions.at(0).text, "A person is walking forwards.");
-  // 252 of the 6018 split ids have no annotation (MOTION_FEATURES 11.1).
+  // 252 of the 6018 split ids have no annotation (docs/motion-representation.md#dataset-layout).
   auto splits = read_split_lists(test::fixture("kit"));
   size_t listed = 0, absent = 0;
   for (const auto& [name, ids] : splits)

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the motion tests: the fixture clips of MOTION_FEATURES.md section 12 and
+// Helpers of the motion tests: the fixture clips of docs/motion-representation.md#checks and
 // the comparisons the checks are phrased in (largest absolute difference).
 #include <algorithm>
 #include <cmath>
@@ -43,7 +43,8 @@ inline std::vector<double> target_frame() {
   return std::vector<double>(a.data.begin(), a.data.begin() + 66);
 }
 
-// Re-extraction of 12.3: joints (frames, 22, 3) through the whole extraction.
+// Re-extraction (docs/motion-representation.md#checks, C-13 ... C-17): joints (frames, 22, 3)
+// through the whole extraction.
 inline std::vector<float> extract(const std::vector<float>& joints, int64_t frames,
                                   const std::vector<std::array<double, 3>>& offsets =
                                       humanml3d_target_offsets()) {

@@ -1,5 +1,5 @@
-// Section 7: mirroring raw joints (x negation + left/right swap) and its effect on the
-// features of a left/right-symmetric skeleton.
+// Mirroring (docs/motion-representation.md#mirroring): mirroring raw joints (x negation +
+// left/right swap) and its effect on the features of a left/right-symmetric skeleton.
 #include <gtest/gtest.h>
 
 #include <random>

@@ -1,6 +1,6 @@
-// Section 12.3: re-extraction from new_joints (C-13 ... C-17). The input lacks the last
-// source frame, so only the columns that do not depend on r near the end must agree on
-// every row (C-14); all columns agree on rows whose smoothing window stays inside.
+// Re-extraction from new_joints (C-13 ... C-17, docs/motion-representation.md#checks). The input
+// lacks the last source frame, so only the columns that do not depend on r near the end must agree
+// on every row (C-14); all columns agree on rows whose smoothing window stays inside.
 #include <gtest/gtest.h>
 
 #include "dataprep/motion/extraction_steps.h"
@@ -14,8 +14,8 @@ namespace {
 
 constexpr int D = 263, J = 22;
 
-// The 144 r-independent columns of 12.3: dim 3, ric y, rot of joints 4-12 and 15-21,
-// vel y, contacts.
+// The 144 r-independent columns (docs/motion-representation.md#checks): dim 3, ric y, rot of joints
+// 4-12 and 15-21, vel y, contacts.
 std::vector<int> r_independent_columns() {
   const FeatureLayout L = FeatureLayout::for_joints(J);
   std::vector<int> c{3};
@@ -87,7 +87,7 @@ TEST(Reextraction, C17_RetargetingTheTargetFrameIsIdentity) {
   std::vector<double> out(target.size());
   retarget_skeleton(target.data(), 1, sk, off, out.data());
   for (size_t i = 0; i < target.size(); ++i) EXPECT_NEAR(out[i], target[i], 1e-12) << i;
-  // The 9-decimal table of 3.1 is the same skeleton.
+  // The 9-decimal table of docs/motion-representation.md#humanml3d-skeleton is the same skeleton.
   const auto& table = humanml3d_target_offsets();
   for (int j = 0; j < J; ++j)
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(table[j][k], off[j][k], 1e-9) << j;

@@ -1,5 +1,6 @@
-// Section 12.2: recovery and consistency checks on the files as released (C-04 ... C-12),
-// on 012314 (current release) and 000000 (early 2022, float64 features).
+// Recovery and consistency checks on the files as released (C-04 ... C-12,
+// docs/motion-representation.md#checks), on 012314 (current release) and 000000 (early 2022,
+// float64 features).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -100,7 +101,8 @@ TEST(ReleasedClips, C07n_HipSignAndSmoothingAreNeeded) {
     unsmoothed.smooth = false;
     EXPECT_GT(heading_error(c, plain_hips), 0.05) << c.name;
     EXPECT_GT(heading_error(c, unsmoothed), 0.05) << c.name;
-    // r[0] = identity is what makes row 0 carry the large yaw step (5.7 step 5).
+    // r[0] = identity is what makes row 0 carry the large yaw step (step 5 of
+    // docs/motion-representation.md#root-rotation).
     RootRotationOptions smoothed_first;
     smoothed_first.identity_first = false;
     EXPECT_LT(heading_error(c, {}, 0), 1e-5) << c.name;
@@ -170,8 +172,9 @@ TEST(ReleasedClips, C10_RecoverFromRotMatchesNewJoints) {
   }
 }
 
-// Largest difference of the rot group rows [0, rows) against six(mat(loc)) of 5.8 applied
-// to `joints` with r = q from 6.1.
+// Largest difference of the rot group rows [0, rows) against six(mat(loc))
+// (docs/motion-representation.md#local-rotations) applied to `joints` with r = q of
+// #root-integration.
 double rot_group_error(const std::vector<float>& feats, const std::vector<float>& joints,
                        int64_t rows) {
   RecoveredRoot root = recover_root(feats.data(), rows, D);

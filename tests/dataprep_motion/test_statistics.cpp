@@ -1,5 +1,6 @@
-// Section 8 / 12.5: dataset statistics (C-19), the meta convention (C-20, C-21),
-// normalization round trips (C-25), and the streaming accumulator against a NumPy oracle.
+// Statistics (docs/motion-representation.md#statistics, #checks): dataset statistics (C-19), the
+// meta convention (C-20, C-21), normalization round trips (C-25), and the streaming accumulator
+// against a NumPy oracle.
 #include <gtest/gtest.h>
 
 #include <random>

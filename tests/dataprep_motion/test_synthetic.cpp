@@ -1,5 +1,6 @@
 // Extraction on synthetic motions: the yaw-wrap quirk reproduced by the extractor, KIT-ML
-// (251-D) consistency, error reporting (5.11), and feature layout arithmetic (section 4).
+// (251-D) consistency, error reporting (docs/motion-representation.md#failure-cases), and feature
+// layout arithmetic (#feature-layout).
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -40,7 +41,8 @@ TEST(Skeletons, ConstantsByName) {
   EXPECT_EQ(k.contact_threshold, 0.05);
   EXPECT_EQ(k.fps, 12.5);
   EXPECT_THROW(skeleton_by_name("smpl"), Error);
-  // Every bone's raw direction is a signed unit axis (the rest pose of section 3).
+  // Every bone's raw direction is a signed unit axis (the rest pose of
+  // docs/motion-representation.md#skeletons).
   for (const Skeleton* sk : {&h, &k})
     for (int j = 1; j < sk->joints; ++j)
       EXPECT_EQ(std::abs(sk->raw[j][0]) + std::abs(sk->raw[j][1]) + std::abs(sk->raw[j][2]), 1.0);
@@ -48,7 +50,7 @@ TEST(Skeletons, ConstantsByName) {
 }
 
 // A steady turn crossing heading ±180°: every yaw step has the same sign except the row
-// where the heading wraps, which the quirk stores negated (5.9).
+// where the heading wraps, which the quirk stores negated (docs/motion-representation.md#root-channels).
 TEST(SyntheticMotion, YawWrapQuirkIsReproduced) {
   const Skeleton& sk = humanml3d_skeleton();
   const int64_t T = 140;
@@ -59,8 +61,9 @@ TEST(SyntheticMotion, YawWrapQuirkIsReproduced) {
   EXPECT_EQ(positive, 1);
 }
 
-// recover_from_ric of the features returns the canonical positions G (5.11), and
-// recover_from_rot agrees with it when no yaw wraps; checked on both skeletons.
+// recover_from_ric of the features returns the canonical positions G
+// (docs/motion-representation.md#recover_from_ric), and recover_from_rot agrees with it when no yaw
+// wraps; checked on both skeletons.
 void check_round_trip(const Skeleton& sk, const std::vector<std::array<double, 3>>& off,
                       double scale) {
   const int64_t T = 90;
@@ -83,8 +86,9 @@ TEST(SyntheticMotion, RoundTripHumanML3D) {
 }
 
 TEST(SyntheticMotion, RoundTripKit) {
-  // KIT target lengths are not public (section 13): any lengths in MMM-like units do, as
-  // long as the shoulders are wider than the hips (5.7 relies on it).
+  // KIT target lengths are not public (docs/motion-representation.md#kit-ml-skeleton): any lengths
+  // in MMM-like units do, as long as the shoulders are wider than the hips (the root rotation
+  // relies on it, docs/motion-representation.md#root-rotation).
   const Skeleton& sk = kit_skeleton();
   std::vector<std::array<double, 3>> off(sk.joints);
   for (int j = 0; j < sk.joints; ++j) {
@@ -146,8 +150,8 @@ TEST(ExtractionErrors, BoneOppositeItsRestDirection) {
 namespace mg {
 namespace {
 
-// 5.7 on a clip shorter than the filter radius: r against SciPy's gaussian_filter1d
-// (mode "nearest") applied by python3 to the same G.
+// The root rotation (docs/motion-representation.md#root-rotation) on a clip shorter than the filter
+// radius: r against SciPy's gaussian_filter1d (mode "nearest") applied by python3 to the same G.
 TEST(RootRotation, ShortClipMatchesScipyNearestMode) {
   MG_REQUIRE_PYTHON("numpy,scipy");
   const Skeleton& sk = humanml3d_skeleton();
@@ -185,8 +189,9 @@ TEST(SyntheticMotion, TwoFramesGiveOneRow) {
   ASSERT_EQ(m.rows, 1);
   ASSERT_EQ(m.features.size(), 263u);
   for (float v : m.features) EXPECT_TRUE(std::isfinite(v));
-  // Both frames smooth to the same forward, so r[1] is the 5.7 heading and row 0 holds its
-  // mismatch with the 5.5 facing (nonzero because of the hip-sign quirk).
+  // Both frames smooth to the same forward, so r[1] is the smoothed heading and row 0 holds its
+  // mismatch with the initial facing (docs/motion-representation.md#initial-facing; nonzero because
+  // of the hip-sign quirk).
   EXPECT_NE(m.features[0], 0.f);
   EXPECT_LT(std::abs(m.features[0]), 0.5f);
 }

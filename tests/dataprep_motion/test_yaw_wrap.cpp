@@ -1,5 +1,6 @@
-// Section 12.4: the yaw-wrap fixture momask/000612.npy (R = 199, float64), whose row 142
-// holds a negated half-step (5.9) that recovery then carries as a heading error (6.4).
+// The yaw-wrap fixture momask/000612.npy (C-18, docs/motion-representation.md#checks; R = 199,
+// float64), whose row 142 holds a negated half-step (docs/motion-representation.md#root-channels)
+// that recovery then carries as a heading error (#yaw-wrap-and-recovery).
 #include <gtest/gtest.h>
 
 #include "dataprep/motion/extraction_steps.h"
@@ -36,7 +37,7 @@ Vec3<float> jt(const std::vector<float>& joints, int64_t t, int j) {
   return {p[0], p[1], p[2]};
 }
 
-// C-09 measure for one row, with q from 6.1.
+// C-09 measure for one row, with q from docs/motion-representation.md#root-integration.
 double velocity_error(const WrapClip& c, int64_t t) {
   const FeatureLayout L = FeatureLayout::for_joints(J);
   auto q = [&](int64_t i) {

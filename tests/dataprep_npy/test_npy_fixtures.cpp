@@ -1,4 +1,4 @@
-// Checks C-01 ... C-03 of MOTION_FEATURES.md section 12.1 through the .npy reader.
+// Checks C-01 ... C-03 of docs/motion-representation.md#checks through the .npy reader.
 #include <gtest/gtest.h>
 
 #include <cmath>

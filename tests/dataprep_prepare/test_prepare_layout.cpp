@@ -1,6 +1,7 @@
 // prepare on a small HumanML3D layout made from the real fixtures: joints input with
 // mirroring, features input taken as-is, statistics from the files, and the layout
-// and statistics checked by h5py/numpy oracles written from the spec.
+// and statistics checked by h5py/numpy oracles written from docs/formats.md#motionsh5 and
+// docs/motion-representation.md#statistics.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -84,7 +85,8 @@ TEST(PrepareLayout, JointsWithMirrorCaptionsSplitsAndSpans) {
   EXPECT_EQ(m.inputs_sha256[o.root + "/train.txt"].size(), 64u);
 }
 
-// Statistics against a numpy oracle written from MOTION_FEATURES.md 8.1/8.2.
+// Statistics against a numpy oracle written from docs/motion-representation.md#dataset-convention /
+// #meta-convention.
 TEST(PrepareLayout, StatisticsMatchNumpyOracle) {
   MG_REQUIRE_FIXTURES();
   MG_REQUIRE_PYTHON("numpy,h5py");
@@ -99,7 +101,7 @@ f = h5py.File(')" + (dir / "motions.h5") + R"(', 'r')
 X = f['features'][:].astype(np.float64)
 mean = X.mean(0); std = X.std(0)
 J = 22
-g = [0, 1, 3, 4, 4 + 3*(J-1), 4 + 9*(J-1), 4 + 9*(J-1) + 3*J, 12*J - 1]  # 7 groups (8.1)
+g = [0, 1, 3, 4, 4 + 3*(J-1), 4 + 9*(J-1), 4 + 9*(J-1) + 3*J, 12*J - 1]  # 7 groups (#feature-layout)
 for a, b in zip(g[:-1], g[1:]): std[a:b] = std[a:b].mean()
 meta = std.copy(); meta[0:4] /= 25; meta[g[6]:] /= 25
 assert np.allclose(f['mean_dataset'][:], mean, rtol=1e-6, atol=1e-7), abs(f['mean_dataset'][:] - mean).max()

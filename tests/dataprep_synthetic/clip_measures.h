@@ -1,6 +1,7 @@
 #pragma once
-// Measurements on (T, 22, 3) clips for the synthetic-dataset tests, written from the spec
-// (MOTION_FEATURES 2.1 heading, 5.5 facing formula, 5.6 contacts), not from the generator.
+// Measurements on (T, 22, 3) clips for the synthetic-dataset tests, written from
+// docs/motion-representation.md (#conventions heading, #initial-facing formula, #foot-contacts),
+// not from the generator.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -13,7 +14,8 @@ inline const double* joint_at(const RawClip& c, int64_t t, int j) {
   return &c.positions[(t * 22 + j) * 3];
 }
 
-// Heading of the body at frame t by the 5.5 facing formula (radians, from +Z toward +X).
+// Heading of the body at frame t by the initial-facing formula
+// (docs/motion-representation.md#initial-facing; radians, from +Z toward +X).
 inline double facing(const RawClip& c, int64_t t) {
   const double* lh = joint_at(c, t, 1), *rh = joint_at(c, t, 2);
   const double* ls = joint_at(c, t, 16), *rs = joint_at(c, t, 17);

@@ -102,7 +102,7 @@ TEST(Synthetic, FeetStayOnTheGround) {
 }
 
 TEST(Synthetic, WalksHaveFootContacts) {
-  // MOTION_FEATURES 5.6: contact when the squared per-frame displacement < 0.002 m^2.
+  // docs/motion-representation.md#foot-contacts: contact when the squared per-frame displacement < 0.002 m^2.
   SyntheticOptions o = options(10);
   for (int64_t k = 0; k < o.clips_per_family; ++k) {  // family 0 = walk
     const RawClip c = synthetic_clip(o, k);

@@ -1,5 +1,6 @@
-// The synthetic clips go through the real HumanML3D feature extraction (MOTION_FEATURES 5)
-// without degenerate poses, and the features say what the captions say.
+// The synthetic clips go through the real HumanML3D feature extraction
+// (docs/motion-representation.md#extraction) without degenerate poses, and the features say what
+// the captions say.
 #include <gtest/gtest.h>
 
 #include <cmath>

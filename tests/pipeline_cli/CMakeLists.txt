@@ -14,9 +14,6 @@ mg_test(test_pipeline_merge LABELS integration DEPS mg_trainer_llama
         SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_merge.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli_test_util.cpp)
 add_dependencies(test_pipeline_merge motiongpt)
 mg_use_torch(test_pipeline_merge)
-# PIC like the shared torch PCH (an executable defaults to -fPIE, which gcc rejects).
-set_target_properties(test_pipeline_merge PROPERTIES POSITION_INDEPENDENT_CODE OFF)
-target_compile_options(test_pipeline_merge PRIVATE -fPIC)
 
 # The lock tests' other run: a process that holds a work dir until it is killed.
 add_executable(work_dir_lock_holder lock_holder/work_dir_lock_holder.cpp)

@@ -1,1 +1,2 @@
 mg_test(test_trainer_evaluate LABELS unit DEPS mg_trainer_evaluate mg_dataprep_npy)
+mg_use_torch(test_trainer_evaluate)

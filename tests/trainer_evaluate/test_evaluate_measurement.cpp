@@ -87,6 +87,10 @@ struct Fixture {
   explicit Fixture(int n) {
     torch::manual_seed(3);
     Vqvae model(kDim, tiny_vqvae());
+    {
+      torch::NoGradGuard no_grad;
+      model->quantizer->codebook.normal_();  // distinct codes decode to distinct motions
+    }
     save_reference_weights(model, dir / "vq.safetensors", {});
     decoder = std::make_unique<MotionDecoder>(dir / "vq.safetensors", tiny_vqvae(), std::vector<float>(kDim, 0.f),
                                               std::vector<float>(kDim, 1.f));

@@ -1,4 +1,4 @@
-// The evaluator networks against an independent PyTorch model written from the spec
+// The evaluator networks against an independent PyTorch model written from docs/method.md#the-evaluator
 // (python3-torch): random weights saved as safetensors by the oracle, loaded here by
 // their released names; embeddings of the same inputs must agree.
 #include <gtest/gtest.h>

@@ -8,5 +8,3 @@ mg_test(test_trainer_generate LABELS unit TIMEOUT 300
 mg_use_torch(test_trainer_generate)
 # Compile as PIC like the shared torch PCH (an executable defaults to -fPIE, which
 # would make gcc reject the PCH and re-parse <torch/torch.h> in every TU).
-set_target_properties(test_trainer_generate PROPERTIES POSITION_INDEPENDENT_CODE OFF)
-target_compile_options(test_trainer_generate PRIVATE -fPIC)

@@ -2,5 +2,3 @@ mg_test(test_trainer_llama LABELS unit DEPS mg_trainer_llama)
 mg_use_torch(test_trainer_llama)
 # Compile as PIC like the shared torch PCH (an executable defaults to -fPIE, which
 # would make gcc reject the PCH and re-parse <torch/torch.h> in every TU).
-set_target_properties(test_trainer_llama PROPERTIES POSITION_INDEPENDENT_CODE OFF)
-target_compile_options(test_trainer_llama PRIVATE -fPIC)

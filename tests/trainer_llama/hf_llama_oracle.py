@@ -1,6 +1,7 @@
 """Independent oracle for the C++ LLaMA: Hugging Face LlamaForCausalLM math written
-from the spec (MOTIONGPT_REFERENCE.md 4.3) in plain PyTorch, float64, one sequence at a
-time (no padding, so the C++ batched right-padding mask is checked against it).
+from docs/formats.md#hugging-face-model-folder and docs/method.md#llama in plain PyTorch,
+float64, one sequence at a time (no padding, so the C++ batched right-padding mask is checked
+against it).
 
   make DIR CONFIG_JSON DTYPE SEED   write a random HF model folder (safetensors written
                                      by hand with struct + json: F32 or BF16)
@@ -8,6 +9,9 @@ time (no padding, so the C++ batched right-padding mask is checked against it).
                                      per sequence i, write OUT_PREFIX<i>.npy (T_i, V)
   cases JOBS_JSON                    [{dir, config, dtype, seed, ids, out}, ...]: make then
                                      logits for each (one interpreter start for all)
+  grads DIR IDS_JSON OUT              the gradient of the summed next-token cross-entropy
+                                     of the sequences w.r.t. every weight, as OUT
+                                     (safetensors, F32, HF names)
 """
 import json
 import math
@@ -163,6 +167,19 @@ def write_logits(d, ids_rows, prefix, adapter=None):
         np.save(prefix + str(i) + ".npy", logits_of(w, cfg, ids).numpy())
 
 
+def write_grads(d, ids_rows, out):
+    cfg = json.load(open(os.path.join(d, "config.json")))
+    w = read_safetensors(os.path.join(d, "model.safetensors"))
+    for t in w.values():
+        t.requires_grad_(True)
+    loss = 0.0
+    for ids in ids_rows:
+        logits = logits_of(w, cfg, ids)
+        loss = loss + torch.nn.functional.cross_entropy(logits[:-1], torch.tensor(ids[1:]), reduction="sum")
+    loss.backward()
+    write_safetensors(out, {k: t.grad for k, t in w.items()}, "F32")
+
+
 def main():
     if sys.argv[1] == "cases":
         for job in json.loads(open(sys.argv[2]).read()):
@@ -170,6 +187,8 @@ def main():
             write_logits(job["dir"], job["ids"], job["out"])
     elif sys.argv[1] == "make":
         make(sys.argv[2], json.loads(sys.argv[3]), sys.argv[4], int(sys.argv[5]))
+    elif sys.argv[1] == "grads":
+        write_grads(sys.argv[2], json.loads(sys.argv[3]), sys.argv[4])
     elif sys.argv[1] == "logits":
         write_logits(sys.argv[2], json.loads(sys.argv[3]), sys.argv[4], sys.argv[5] if len(sys.argv) > 5 else None)
     print("oracle ok")

@@ -1,4 +1,2 @@
 mg_test(test_trainer_runtime LABELS unit DEPS mg_trainer_runtime)
 mg_use_torch(test_trainer_runtime)
-set_target_properties(test_trainer_runtime PROPERTIES POSITION_INDEPENDENT_CODE OFF)
-target_compile_options(test_trainer_runtime PRIVATE -fPIC)

@@ -277,7 +277,7 @@ TEST(VqvaeTokenize, BadInputNamesTheProblemAndWritesNothing) {
 }
 
 // The oracle: tests/trainer_vqvae/vqvae_oracle.py, an independent PyTorch model written
-// from the spec, with random weights saved by hand in safetensors with the reference names.
+// from docs/method.md#vq-vae, with random weights saved by hand in safetensors with the reference names.
 TEST(VqvaeImport, MatchesPythonTorchOracleOnFixtureClip) {
   MG_REQUIRE_FIXTURES();
   MG_REQUIRE_PYTHON("torch,numpy");

@@ -40,7 +40,7 @@ TEST(VqvaeModel, ShapesForLengths4To200) {
 TEST(VqvaeModel, ReferenceNamesAndPaperParameterCount) {
   Vqvae model(263, VqvaeModelOptions{});
   auto named = vqvae_named_tensors(model);
-  ASSERT_EQ(named.size(), 67u);  // spec 2.6
+  ASSERT_EQ(named.size(), 67u);  // docs/formats.md#vq-vae-weights
   int64_t params = 0;
   std::map<std::string, std::vector<int64_t>> shapes;
   for (const auto& [n, t] : named) {
@@ -55,7 +55,7 @@ TEST(VqvaeModel, ReferenceNamesAndPaperParameterCount) {
   EXPECT_EQ(shapes["vqvae.decoder.model.6.weight"], (std::vector<int64_t>{263, 512, 3}));
   EXPECT_EQ(shapes["vqvae.decoder.model.6.bias"], (std::vector<int64_t>{263}));
   EXPECT_EQ(shapes["vqvae.quantizer.codebook"], (std::vector<int64_t>{512, 512}));
-  // Reversed dilations: index 0 of every Resnet1D has dilation 9 (spec 2.1).
+  // Reversed dilations: index 0 of every Resnet1D has dilation 9 (docs/method.md#architecture).
   auto* resnet = model->encoder->model->ptr(2)->as<ConvStackImpl>()->ptr(1)->as<Resnet1DImpl>();
   auto* block0 = resnet->model->ptr(0)->as<ResConv1DBlockImpl>();
   auto* block2 = resnet->model->ptr(2)->as<ResConv1DBlockImpl>();

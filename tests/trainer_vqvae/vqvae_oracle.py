@@ -1,7 +1,7 @@
 # Independent PyTorch model of the motion VQ-VAE, written from
-# shared/spec/MOTIONGPT_REFERENCE.md section 2 (T2M-GPT design), used as the oracle of
+# docs/method.md#vq-vae (T2M-GPT design), used as the oracle of
 # the import test and as the baseline of bench/vqvae. Module names follow the reference
-# state dict (section 2.6) so `state_dict()` keys are the checkpoint names.
+# state dict (docs/formats.md#vq-vae-weights) so `state_dict()` keys are the checkpoint names.
 import json
 import struct
 
@@ -11,7 +11,7 @@ import torch.nn as nn
 
 
 class ResConv1DBlock(nn.Module):
-    # y = x + conv2(relu(conv1(relu(x)))), conv1 k3 dilated, conv2 k1 (spec 2.1)
+    # y = x + conv2(relu(conv1(relu(x)))), conv1 k3 dilated, conv2 k1 (docs/method.md#architecture)
     def __init__(self, width, dilation):
         super().__init__()
         self.conv1 = nn.Conv1d(width, width, 3, 1, dilation, dilation)
@@ -113,6 +113,7 @@ def reference_state(model):
 
 
 def normalized_clip(clip_path, mean_path, std_path):
-    """Spec 8: z = (x - mean) / std computed in double, stored as float32."""
+    """z = (x - mean) / std computed in double, stored as float32
+    (docs/motion-representation.md#statistics)."""
     x = np.load(clip_path).astype(np.float64)
     return ((x - np.load(mean_path)) / np.load(std_path)).astype(np.float32)

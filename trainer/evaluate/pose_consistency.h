@@ -1,5 +1,5 @@
 #pragma once
-// Recon and Vel for the pose-conditioned tasks (MOTIONGPT_REFERENCE.md section 7.4; the
+// Recon and Vel for the pose-conditioned tasks (docs/method.md#pose-consistency; the
 // public code lacks them, so this is our documented definition). Motions are normalized
 // feature sequences (frames, D) stored row-major; one code = 4 frames.
 //   velocity v_f = z_{f+1} - z_f, and v_{F-1} = z_{F-1} - z_{F-2};

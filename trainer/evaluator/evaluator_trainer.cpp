@@ -9,7 +9,6 @@
 #include <map>
 #include <optional>
 #include <set>
-#include <thread>
 
 #include "checkpoints/store/checkpoint_store.h"
 #include "core/atomic_file.h"
@@ -24,6 +23,7 @@
 #include "trainer/evaluator/evaluator_data.h"
 #include "trainer/evaluator/matching_batch.h"
 #include "trainer/evaluator/movement_decoder.h"
+#include "trainer/runtime/compute_threads.h"
 #include "trainer/runtime/device.h"
 #include "trainer/training/adamw.h"
 #include "trainer/training/flat_gradients.h"
@@ -69,12 +69,6 @@ EvaluatorDims dims_of(const EvaluatorTrainOptions& o, int64_t word_dim) {
   d.motion_hidden = o.motion_hidden;
   d.embedding = o.embedding;
   return d;
-}
-
-int threads_per_rank(int threads, const Communicator& comm) {
-  if (threads > 0) return threads;
-  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
-  return std::max(1, cores / std::max(1, comm.local_size()));
 }
 
 class Trainer {
@@ -182,7 +176,8 @@ Trainer::Trainer(const EvaluatorTrainJob& job, Communicator& comm, EvaluatorData
                     std::to_string(comm.size()) + " ranks").field("evaluator_train.movement_batch");
   state_.recipe = kRecipe;
   state_.world_size = comm.size();
-  state_.fingerprint = job.fingerprint + "world_size: " + std::to_string(comm.size()) + "\n";
+  state_.fingerprint = job.fingerprint + "world_size: " + std::to_string(comm.size()) +
+                       "\nmotions_sha256: " + data.motions_sha256 + "\n";
 }
 
 std::vector<std::pair<std::string, torch::Tensor>> Trainer::model_tensors() const {
@@ -489,7 +484,7 @@ EvaluatorFiles evaluator_files(const std::string& dir) {
 
 EvaluatorTrainResult train_evaluator(const EvaluatorTrainJob& job, Communicator& comm) {
   install_stop_handlers();
-  torch::set_num_threads(threads_per_rank(job.threads, comm));
+  set_compute_threads(threads_per_process(job.threads, comm.local_size()));
   std::unique_ptr<EvaluatorData> data;
   run_agreed(comm, [&] { data = std::make_unique<EvaluatorData>(load_evaluator_data(job)); });
   if (comm.is_root()) {

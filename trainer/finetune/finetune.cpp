@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <chrono>
+#include <filesystem>
 #include <optional>
-#include <thread>
 
 #include "checkpoints/store/checkpoint_store.h"
 #include "core/atomic_file.h"
@@ -17,6 +17,7 @@
 #include "trainer/training/step_sampler.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/llama/peft_adapter.h"
+#include "trainer/runtime/compute_threads.h"
 #include "trainer/training/adamw.h"
 #include "trainer/training/flat_gradients.h"
 #include "trainer/training/lr_schedule.h"
@@ -47,8 +48,12 @@ constexpr const char* kRecipe = "finetune";
 
 // metrics.csv columns: step is 1-based; val_loss empty between validations; the time
 // columns differ between a resumed and an uninterrupted run, the others do not.
-const std::vector<std::string> kMetricColumns = {"step", "loss", "val_loss", "lr", "grad_norm",
-                                                 "tokens_per_s", "elapsed_s", "step_s", "allreduce_s"};
+// The generation check's columns (FinetuneJob::check) are empty between checks.
+const std::vector<std::string> kMetricColumns = {"step",         "loss",          "val_loss",       "lr",
+                                                 "grad_norm",    "tokens_per_s",  "elapsed_s",      "step_s",
+                                                 "allreduce_s",  "val_reproduced", "val_gap_closed",
+                                                 "val_r_precision_top3"};
+const std::vector<std::string> kCheckColumns = {"val_reproduced", "val_gap_closed", "val_r_precision_top3"};
 
 // The settings that decide the result: the stage's text plus the world size (dropout
 // streams are per rank).
@@ -77,6 +82,8 @@ class Trainer {
   StepOutcome train_step(int64_t step);
   void apply_update(int64_t step, StepOutcome& out);
   std::optional<double> validate();
+  // Keeps the adapter in <output>/best_adapter when `values` improves options.best_metric.
+  void keep_if_best(const std::map<std::string, double>& values);
   void log_progress(const StepOutcome& s, const std::optional<double>& val, int64_t first_step,
                     Clock::time_point start) const;
   void save();
@@ -235,6 +242,26 @@ void Trainer::log_progress(const StepOutcome& s, const std::optional<double>& va
                std::floor(eta_s / 60), std::fmod(eta_s, 60.0));
 }
 
+void Trainer::keep_if_best(const std::map<std::string, double>& values) {
+  auto it = values.find(o_.best_metric);
+  if (it == values.end()) return;
+  const bool lower_better = o_.best_metric == "val_loss";
+  auto best = state_.last.find("best_value");
+  if (best != state_.last.end() && (lower_better ? it->second >= best->second : it->second <= best->second)) return;
+  state_.last["best_value"] = it->second;
+  state_.last["best_step"] = double(state_.step);
+  if (!comm_.is_root()) return;
+  const std::string dir = job_.output_dir + "/best_adapter", partial = dir + ".partial", old = dir + ".old";
+  std::error_code ec;
+  std::filesystem::remove_all(partial, ec);
+  save_peft_adapter(partial, model_, job_.lora, job_.model_dir);
+  std::filesystem::remove_all(old, ec);
+  if (std::filesystem::exists(dir)) std::filesystem::rename(dir, old);
+  std::filesystem::rename(partial, dir);
+  std::filesystem::remove_all(old, ec);
+  spdlog::info("finetune: best {} {:.4g} at step {} -> {}", o_.best_metric, it->second, state_.step, dir);
+}
+
 void Trainer::save() {
   state_.epoch = sampler_.epoch_of_step(state_.step);
   const auto t0 = Clock::now();
@@ -269,15 +296,32 @@ FinetuneResult Trainer::run() {
     state_.items_seen += s.real_tokens;
     state_.elapsed_s = elapsed_before + seconds_since(start);
     std::optional<double> val;
-    if (o_.val_every > 0 && state_.step % o_.val_every == 0) val = validate();
-    const double step_s = seconds_since(t0);
     const bool at_end = state_.step == o_.steps;
+    if (o_.val_every > 0 && (state_.step % o_.val_every == 0 || at_end)) val = validate();
+    std::map<std::string, double> checked;
+    if (val) checked["val_loss"] = *val;
+    if (job_.check && o_.eval_every > 0 && (state_.step % o_.eval_every == 0 || at_end) && root)
+      for (const auto& [k, v] : job_.check(in_.llama.model)) checked[k] = v;
+    const double step_s = seconds_since(t0);
     state_.last["loss"] = s.loss;
-    if (val) state_.last["val_loss"] = *val;
+    for (const auto& [k, v] : checked) state_.last[k] = v;
+    keep_if_best(checked);
     if (root) {
-      metrics->append({double(state_.step), s.loss, val, s.lr, s.grad_norm, double(s.real_tokens) / step_s,
-                       state_.elapsed_s, step_s, s.allreduce_s});
+      std::vector<std::optional<double>> row = {double(state_.step), s.loss,      val,     s.lr,
+                                                s.grad_norm,         double(s.real_tokens) / step_s,
+                                                state_.elapsed_s,    step_s,      s.allreduce_s};
+      for (const auto& c : kCheckColumns) {
+        auto it = checked.find(c);
+        row.push_back(it == checked.end() ? std::nullopt : std::optional<double>(it->second));
+      }
+      metrics->append(row);
       if (state_.step % o_.log_every == 0 || at_end || val) log_progress(s, val, first_step, start);
+      if (checked.size() > (val ? 1u : 0u))
+        spdlog::info("step {}: condition reproduced {:.1f}%, gap closed {:.1f}%{}", state_.step,
+                     100 * checked["val_reproduced"], 100 * checked["val_gap_closed"],
+                     checked.count("val_r_precision_top3")
+                         ? fmt::format(", text-only R-Precision top-3 {:.3f}", checked["val_r_precision_top3"])
+                         : "");
     }
     if (at_end || s.stop || (o_.checkpoint_every > 0 && state_.step % o_.checkpoint_every == 0)) save();
     if (s.stop && !at_end) {
@@ -289,20 +333,15 @@ FinetuneResult Trainer::run() {
   result.steps_done = state_.step;
   result.last_checkpoint = last_checkpoint_;
   result.last = state_.last;
+  if (state_.last.count("best_step")) result.best_adapter_dir = job_.output_dir + "/best_adapter";
   return result;
-}
-
-int threads_per_rank(const FinetuneJob& job, const Communicator& comm) {
-  if (job.threads > 0) return job.threads;
-  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
-  return std::max(1, cores / std::max(1, comm.local_size()));
 }
 
 }  // namespace
 
 FinetuneResult run_finetune(const FinetuneJob& job, Communicator& comm) {
   install_stop_handlers();
-  torch::set_num_threads(threads_per_rank(job, comm));
+  set_compute_threads(threads_per_process(job.threads, comm.local_size()));
   FinetuneJob local = job;
   if (job.device == "cuda") local.device = "cuda:" + std::to_string(comm.local_rank());
   FinetuneInputs in;

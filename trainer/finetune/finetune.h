@@ -14,7 +14,9 @@
 // optimizer.safetensors (AdamW moments), trainer_state.json (docs/formats.md#checkpoints).
 // Run directory (job.output_dir): config.yaml, metrics.csv, checkpoints/, adapter/.
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "trainer/distributed/communicator.h"
@@ -23,6 +25,13 @@
 #include "trainer/llama/model_options.h"
 
 namespace mg {
+
+class LlamaModel;
+
+// Validation by generation: called on rank 0 with the model being trained (eval mode,
+// no grad), returns metrics.csv values by column (val_reproduced, val_gap_closed,
+// val_r_precision_top3). The stage builds it from the evaluation's parts.
+using GenerationCheck = std::function<std::map<std::string, double>(std::shared_ptr<LlamaModel>)>;
 
 struct FinetuneJob {
   ModelOptions model;
@@ -40,6 +49,7 @@ struct FinetuneJob {
   // checkpoint whose fingerprint differs (unless options.allow_resume_mismatch). The
   // recipe adds the world size.
   std::string fingerprint;
+  GenerationCheck check;          // run every options.eval_every steps (empty = none)
 };
 
 struct FinetuneResult {
@@ -48,6 +58,7 @@ struct FinetuneResult {
   bool stopped_by_signal = false;  // ended early after SIGTERM/SIGINT, checkpoint saved
   std::string last_checkpoint;     // directory of the newest checkpoint
   std::string adapter_dir;         // PEFT export (only when the run completed)
+  std::string best_adapter_dir;    // the best by options.best_metric ("" = none yet)
 };
 
 // Runs the recipe on this rank. Collective: every rank of `comm` calls it. Bad input

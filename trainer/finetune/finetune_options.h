@@ -1,6 +1,6 @@
 #pragma once
-// `finetune:` — data-parallel LoRA fine-tuning (issue 6). Defaults are the paper's
-// (MOTIONGPT_REFERENCE.md section 5): lr 3e-3, 100 warm-up steps then constant, global
+// `finetune:` — data-parallel LoRA fine-tuning. Defaults are the paper's
+// (docs/method.md#fine-tuning): lr 3e-3, 100 warm-up steps then constant, global
 // batch 256 = micro-batch 4 x accumulation, AdamW with weight decay 0.01. The LoRA
 // hyper-parameters (r 64, alpha 16, dropout 0.05) live in the `lora:` section.
 #include <cstdint>
@@ -42,6 +42,16 @@ struct FinetuneOptions {
   // Validation, logging, checkpoints.
   int64_t val_every = 100;         // steps between validations; 0 = never
   int64_t val_examples = 400;      // first N examples of the val split (0 = all)
+  // Validation by generation (rank 0): every eval_every steps the model answers the
+  // evaluate.tasks prompts of the first eval_items val motions; the share of answers that
+  // reproduce their condition, the gap to the VQ floor they close and (with
+  // evaluate.evaluator) the text-only R-Precision go to metrics.csv. 0 = never.
+  int64_t eval_every = 0;
+  int64_t eval_items = 64;
+  // The adapter with the best value of this metrics.csv column is kept in
+  // <output>/best_adapter/ beside the last: val_loss (lower is better), val_reproduced,
+  // val_gap_closed or val_r_precision_top3 (higher is better; need eval_every).
+  std::string best_metric = "val_loss";
   int64_t log_every = 10;          // steps between progress lines
   int64_t checkpoint_every = 100;  // steps between checkpoints (one is always written at the end)
   int keep_last = 3;               // checkpoints kept

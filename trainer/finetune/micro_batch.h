@@ -1,5 +1,5 @@
 #pragma once
-// Micro-batches and the masked next-token loss (MOTIONGPT_REFERENCE.md 3.3, with the
+// Micro-batches and the masked next-token loss (docs/method.md#loss, with the
 // reference's defects fixed: right padding, positions from 0 per row).
 // Shapes: B examples, T longest (truncated) length, H hidden, V vocab, N loss tokens.
 //   tokens  (B,T) int64  right-padded with 0; the model masks keys past `lengths`

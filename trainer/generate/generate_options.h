@@ -1,5 +1,5 @@
 #pragma once
-// `generate:` — sampling motions from the fine-tuned model (issue 7). Defaults are the
+// `generate:` — sampling motions from the fine-tuned model (docs/method.md#generation). Defaults are the
 // reference's sampler (temperature 0.8, top-k 200) with constrained decoding on.
 #include <cstdint>
 #include <string>

@@ -1,8 +1,8 @@
 #pragma once
 // y = x W^T for a handful of rows (token-by-token decoding): x (M, K), W (N, K) row-major
-// float32, y (M, N), M small. Why not the BLAS: OpenBLAS's sgemv reaches 13-18 GB/s on
-// the 2-core test machine while streaming W at memory bandwidth reaches ~45 GB/s, and
-// decoding is nothing but streaming every weight once per token. The kernel splits N
+// float32, y (M, N), M small. Why not the BLAS: OpenBLAS's sgemv runs well below memory
+// bandwidth, while streaming W at memory bandwidth is several times faster (bench/README.md),
+// and decoding is nothing but streaming every weight once per token. The kernel splits N
 // over threads and reads each weight row once for all M rows (AVX2+FMA when the CPU has
 // them, portable code otherwise).
 #include <cstdint>

@@ -64,9 +64,9 @@ class AdaptedLinear : public torch::nn::Module {
 
 class LlamaModel : public torch::nn::Module {
  public:
-  // `weights`: every HF tensor name of the checkpoint (see spec 4.3) -> tensor, already
-  // on the target device and in the storage dtype. Shapes are checked against `c`
-  // (mg::Error BadInput naming the tensor). `compute` is the activation dtype.
+  // `weights`: every HF tensor name of the checkpoint (docs/formats.md#hugging-face-model-folder)
+  // -> tensor, already on the target device and in the storage dtype. Shapes are checked against
+  // `c` (mg::Error BadInput naming the tensor). `compute` is the activation dtype.
   LlamaModel(const LlamaConfig& c, const std::map<std::string, torch::Tensor>& weights,
              torch::ScalarType compute, const std::string& source);
 

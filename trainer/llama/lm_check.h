@@ -3,7 +3,7 @@
 // and print a greedy continuation. Torch-free interface so the CLI's TU stays light.
 // Text is tokenized by the caller (pipeline/stages/lm_command.cpp): this library does
 // not link SentencePiece, whose bundled protobuf 3.14 cannot share a process image
-// with libtorch's protobuf 3.21 (see the report of issue 5).
+// with libtorch's protobuf 3.21 (docs/architecture.md#sentencepiece-behind-a-shim).
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
-// `lora:` — LoRA adapters (issue 5). Defaults are the paper's: r 64, alpha 16, dropout
-// 0.05 on q_proj and v_proj (spec 4.2). Scaling = alpha / rank, as PEFT and lit-llama.
+// `lora:` — LoRA adapters. Defaults are the paper's: r 64, alpha 16, dropout
+// 0.05 on q_proj and v_proj (docs/method.md#lora). Scaling = alpha / rank, as PEFT and lit-llama.
 #include <cstdint>
 #include <string>
 #include <vector>

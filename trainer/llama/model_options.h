@@ -1,5 +1,5 @@
 #pragma once
-// `model:` — the base LLaMA and its tokenizer (issue 5). The device comes from
+// `model:` — the base LLaMA and its tokenizer (docs/method.md#llama). The device comes from
 // `run.device` and is passed to load_llama() separately.
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-// PEFT adapter export/import and merged HF export (spec 4.3).
+// PEFT adapter export/import and merged HF export (docs/formats.md#peft-adapter, #hugging-face-model-folder).
 #include <algorithm>
 #include <set>
 

@@ -1,5 +1,5 @@
 #pragma once
-// PEFT adapter export/import (spec 4.3) and merged HF export.
+// PEFT adapter export/import (docs/formats.md#peft-adapter) and merged HF export.
 //   <dir>/adapter_config.json   peft_type LORA, task_type CAUSAL_LM, r, lora_alpha, ...
 //   <dir>/adapter_model.safetensors
 //     base_model.model.model.layers.N.self_attn.q_proj.lora_A.weight (r, in), ...lora_B.weight (out, r)

@@ -1,7 +1,7 @@
 # Process-wide runtime for the project's executables: the caching CPU allocator, the
 # OpenMP wait-policy default (omp_defaults/, a separate library the launcher can link
 # without libtorch) and the device picker every stage uses.
-mg_component(trainer_runtime DEPS mg_core mg_omp_defaults)
+mg_component(trainer_runtime DEPS mg_core mg_omp_defaults ${CMAKE_DL_LIBS})
 mg_use_torch(mg_trainer_runtime)
 add_subdirectory(omp_defaults)
 

@@ -4,10 +4,10 @@
 // Why: every training step allocates the same large activations again (a (B*T, 32k)
 // logits chunk, (B, nH, T, T) scores, 512-wide conv activations). glibc serves blocks
 // over its mmap threshold with a fresh mmap each time, so every step pays page faults
-// that zero those pages: measured on the LoRA benchmark, 40% of the step went to the
-// kernel. This allocator keeps freed blocks of 64 KiB and more in size classes (8 per
-// power of two, so at most 12.5% slack) and hands them out again; smaller ones go
-// straight to the system allocator, which already caches them well.
+// that zero those pages: on the LoRA benchmark a large share of the step went to the
+// kernel (bench/README.md). This allocator keeps freed blocks of 64 KiB and more in size
+// classes (8 per power of two, so at most 12.5% slack) and hands them out again; smaller ones
+// go straight to the system allocator, which already caches them well.
 //
 // The cache holds at most `limit` free bytes (default a quarter of physical memory,
 // divided among the node's mpirun or srun ranks; MG_CPU_CACHE_MB overrides); beyond it the

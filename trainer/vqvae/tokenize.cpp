@@ -13,6 +13,7 @@
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/motion/normalization.h"
+#include "trainer/runtime/compute_threads.h"
 #include "trainer/runtime/device.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/vqvae/vqvae_weights.h"
@@ -116,7 +117,7 @@ void check_dims(const Vqvae& model, const MotionsFile& m, const std::string& mot
 }  // namespace
 
 TokenizeReport run_tokenize(const TokenizeJob& job) {
-  if (job.threads > 0) torch::set_num_threads(job.threads);
+  set_compute_threads(threads_per_process(job.threads, 1));
   const torch::Device dev = resolve_device(job.device);
   MotionsFile m = read_motions(job.motions_path);
   check_stats(m.mean, m.std, m.feature_dim, job.motions_path);

@@ -1,5 +1,5 @@
 #pragma once
-// `tokenize:` — motions.h5 -> codes.h5 with the VQ-VAE encoder (spec 2.5).
+// `tokenize:` — motions.h5 -> codes.h5 with the VQ-VAE encoder (docs/method.md#tokenization).
 #include <string>
 #include <vector>
 

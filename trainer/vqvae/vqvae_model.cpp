@@ -58,7 +58,7 @@ ResConv1DBlockImpl::ResConv1DBlockImpl(int width, int dilation) {
 }
 
 torch::Tensor ResConv1DBlockImpl::forward(const torch::Tensor& x) {
-  // Pre-activation; the residual adds the raw input (spec 2.1).
+  // Pre-activation; the residual adds the raw input (docs/method.md#architecture).
   return x + conv2->forward(torch::relu(conv1->forward(torch::relu(x))));
 }
 

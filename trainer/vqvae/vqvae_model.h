@@ -1,11 +1,11 @@
 #pragma once
-// The motion VQ-VAE of T2M-GPT / MotionGPT (MOTIONGPT_REFERENCE.md section 2).
+// The motion VQ-VAE of T2M-GPT / MotionGPT (docs/method.md#vq-vae).
 //
 // Shape legend: N batch, T frames (a multiple of d = downsample()), L = T/d codes,
 // F feature dim (263 HumanML3D, 251 KIT), W width, D code_dim, K nb_code.
 // Convolutions work channels-first (N, C, T) as the reference; the public API takes and
 // returns time-major (N, T, F) tensors. Sub-module names reproduce the reference state
-// dict (spec 2.6) so named_parameters() / named_buffers() are the checkpoint names
+// dict (docs/formats.md#vq-vae-weights) so named_parameters() / named_buffers() are the checkpoint names
 // without the "vqvae." prefix.
 #include <torch/torch.h>
 
@@ -79,7 +79,7 @@ struct VqDecoderImpl : torch::nn::Module {
 };
 TORCH_MODULE(VqDecoder);
 
-// QuantizeEMAReset (spec 2.2). The codebook is a buffer (in the state dict); the EMA
+// QuantizeEMAReset (docs/method.md#quantizer). The codebook is a buffer (in the state dict); the EMA
 // statistics and the init flag are members that the trainer checkpoints too (the
 // reference forgets them, so its resume re-initialises the codebook — fixed here).
 struct QuantizerImpl : torch::nn::Module {

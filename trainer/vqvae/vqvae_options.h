@@ -1,12 +1,12 @@
 #pragma once
-// `vqvae:` — the motion VQ-VAE (MOTIONGPT_REFERENCE.md section 2) and its training.
+// `vqvae:` — the motion VQ-VAE (docs/method.md#vq-vae) and its training.
 // Every size is a config value; the defaults are the paper's / T2M-GPT's.
 #include <string>
 #include <vector>
 
 namespace mg {
 
-// Architecture (spec 2.1). The feature dimension is not here: training takes it from
+// Architecture (docs/method.md#architecture). The feature dimension is not here: training takes it from
 // motions.h5 and import / tokenize / decode from the weight file (encoder.model.0).
 struct VqvaeModelOptions {
   int nb_code = 512;          // K: codebook entries
@@ -26,7 +26,7 @@ struct VqvaeModelOptions {
   }
 };
 
-// Training (spec 2.3). Step numbers are 1-based optimizer steps.
+// Training (docs/method.md#vq-vae-training). Step numbers are 1-based optimizer steps.
 struct VqvaeTrainOptions {
   int steps = 301000;         // 1000 warm-up + 300000 main iterations (T2M-GPT train_vq.py)
   int batch = 256;            // windows per step

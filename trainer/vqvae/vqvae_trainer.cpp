@@ -17,6 +17,7 @@
 #include "core/sha256.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/motion/recovery.h"
+#include "trainer/runtime/compute_threads.h"
 #include "trainer/runtime/device.h"
 #include "trainer/training/adamw.h"
 #include "trainer/training/lr_schedule.h"
@@ -213,7 +214,7 @@ std::map<std::string, std::string> export_metadata(const VqvaeTrainJob& job, con
 VqvaeTrainResult train_vqvae(const VqvaeTrainJob& job) {
   const auto& t = job.opts.train;
   install_stop_handlers();
-  if (job.threads > 0) torch::set_num_threads(job.threads);
+  set_compute_threads(threads_per_process(job.threads, 1));
   const torch::Device dev = resolve_device(job.device);
   TrainData d = load_data(job);
   const std::string fp = run_fingerprint(job, d);

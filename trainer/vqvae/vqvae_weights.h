@@ -1,5 +1,5 @@
 #pragma once
-// VQ-VAE weights on disk, as safetensors with the reference names (spec 2.6):
+// VQ-VAE weights on disk, as safetensors with the reference names (docs/formats.md#vq-vae-weights):
 // `vqvae.encoder.model.0.weight` ... `vqvae.quantizer.codebook`, all F32. A converted
 // T2M-GPT / MotionGPT checkpoint loads with no renaming. Loading is strict: every name
 // and shape is checked and all problems are reported at once.

@@ -210,10 +210,10 @@ Plan make_plan(int64_t t_in, int64_t d, int m, bool up) {
 }
 
 // The alpha GEMMs. float32 goes to oneDNN's sgemm (the library behind libtorch's mkldnn
-// convolutions; found at run time in the loaded libdnnl): its AVX-512 kernels run at
-// ~370 GFLOP/s on this machine's 2 cores, against ~175 for the OpenBLAS (Haswell
-// kernel) behind at::bmm, whose own thread pool also competes with OpenMP's for the
-// cores. Without libdnnl, and for float64, the products are at::bmm.
+// convolutions; found at run time in the loaded libdnnl): its AVX-512 kernels outrun the
+// OpenBLAS (Haswell kernel) behind at::bmm (figures: bench/README.md), whose own thread pool
+// also competes with OpenMP's for the cores. Without libdnnl, and for float64, the products
+// are at::bmm.
 using dnnl_sgemm_fn = int (*)(char, char, int64_t, int64_t, int64_t, float, const float*, int64_t,
                               const float*, int64_t, float, float*, int64_t);
 

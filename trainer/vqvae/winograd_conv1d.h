@@ -3,12 +3,12 @@
 // (stride 1, zero padding = dilation, any dilation), with a hand-written backward.
 //
 // Why: a training step of the paper-size VQ-VAE (batch 32 x 64 frames) is 104.9 GFLOP of
-// convolutions, 80.8 of it in k3 layers, and the direct algorithm (mkldnn) already runs
-// at 250-350 GFLOP/s on the 2-core AVX-512 machine, so the way to be faster is fewer
+// convolutions, 80.8 of it in k3 layers, and the direct algorithm (mkldnn) already runs at a
+// large share of an AVX-512 CPU's peak (bench/README.md), so the way to be faster is fewer
 // multiplications for the same math: with this, 68.2 GFLOP per step (1.54x fewer; see
-// bench/vqvae). The GEMMs go to oneDNN's sgemm (~370 GFLOP/s here; OpenBLAS's
-// Haswell kernel behind at::bmm reaches ~175), so the transforms, ~1/3 of this
-// function's time, are what keeps the end-to-end gain well under 1.54x.
+// bench/vqvae). The GEMMs go to oneDNN's sgemm (faster than OpenBLAS's Haswell kernel behind
+// at::bmm on AVX-512 CPUs), so the transforms, a large part of this function's time, are
+// what keeps the end-to-end gain well under 1.54x.
 //
 // Math. Dilation d is d interleaved ordinary k3 convolutions, one per phase
 // p = t mod d (outputs p, p+d, p+2d, ... read only inputs of the same phase). Each phase

@@ -3,9 +3,9 @@
 // chose a policy.
 //
 // Why: libtorch runs element-wise kernels on libgomp threads but matrix products on
-// OpenBLAS's own pthreads. Under libgomp's default policy its idle threads spin for ~3 ms
-// after every parallel region and take the cores OpenBLAS's threads need: on 2 cores
-// the LoRA training step with 2 torch threads runs ~2x faster with PASSIVE.
+// OpenBLAS's own pthreads. Under libgomp's default policy its idle threads spin for a while
+// after every parallel region and take the cores OpenBLAS's threads need: the LoRA training
+// step runs much faster with PASSIVE (figures: bench/README.md).
 //
 // How: libgomp reads its environment once, in its constructor, so the variable must be
 // set before libgomp is loaded. `motiongpt` is a launcher without libtorch that sets it

@@ -1,0 +1,5 @@
+# The demo base's pretraining: full-parameter gradients of the LLaMA against the float64
+# PyTorch oracle, the corpus rules (never the task), and a loss that falls.
+mg_test(test_trainer_base_lm LABELS unit DEPS mg_trainer_base_lm mg_dataprep_synthetic mg_dataprep_prepare)
+mg_use_torch(test_trainer_base_lm)
+target_compile_definitions(test_trainer_base_lm PRIVATE MG_LLAMA_ORACLE="${CMAKE_SOURCE_DIR}/tests/trainer_llama/hf_llama_oracle.py")

@@ -1,0 +1,168 @@
+// The demo base's pretraining: with every base weight trainable the LLaMA's gradients
+// equal the float64 PyTorch oracle's (hf_llama_oracle.py, written from the HF math); the
+// corpus holds only text the dataset offers, never the task; a few steps lower the loss.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <set>
+
+#include "checkpoints/safetensors/safetensors.h"
+#include "core/json.h"
+#include "dataprep/tokenizer/tokenizer.h"
+#include "tests/common/test_env.h"
+#include "trainer/base_lm/pretrain.h"
+#include "trainer/base_lm/pretrain_corpus.h"
+#include "trainer/llama/llama_model.h"
+
+namespace mg {
+namespace {
+
+LlamaConfig tiny(bool tied) {
+  LlamaConfig c;
+  c.hidden_size = 32;
+  c.num_attention_heads = 4;
+  c.num_key_value_heads = 2;
+  c.head_dim = 8;
+  c.intermediate_size = 48;
+  c.num_hidden_layers = 2;
+  c.vocab_size = 61;
+  c.max_position_embeddings = 64;
+  c.rms_norm_eps = 1e-5;
+  c.tie_word_embeddings = tied;
+  return c;
+}
+
+// The weights of a folder as owned float32 tensors (trainable, unlike a mapped load).
+std::map<std::string, torch::Tensor> owned_weights(const std::string& dir) {
+  auto f = SafetensorsFile::open(dir + "/model.safetensors");
+  std::map<std::string, torch::Tensor> w;
+  for (const TensorView& v : f->tensors())
+    w[v.name] = torch::from_blob(const_cast<uint8_t*>(v.data), v.shape, torch::kFloat32).clone();
+  return w;
+}
+
+class FullParameterGradients : public ::testing::TestWithParam<bool> {};
+
+TEST_P(FullParameterGradients, MatchTheOracle) {
+  MG_REQUIRE_PYTHON("torch,numpy");
+  const bool tied = GetParam();
+  test::TempDir tmp("fpg");
+  const LlamaConfig c = tiny(tied);
+  write_random_llama(tmp / "m", c, 5, DType::F32);
+  const std::vector<std::vector<int64_t>> rows = {{1, 5, 9, 13, 2}, {1, 7, 3, 3, 8, 40, 60, 2}};
+  Json ids = Json::array();
+  for (const auto& r : rows) {
+    Json a = Json::array();
+    for (int64_t t : r) a.push_back(t);
+    ids.push_back(a);
+  }
+  auto r = test::run_command(test::python_exe() + " " + MG_LLAMA_ORACLE + " grads " + tmp / "m" + " '" + ids.dump() +
+                             "' " + tmp / "grads.safetensors");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  LlamaModel model(c, owned_weights(tmp / "m"), torch::kFloat32, "test");
+  model.set_base_trainable(true);
+  torch::Tensor loss = torch::zeros({});
+  for (const auto& row : rows) {
+    auto tokens = torch::tensor(row).unsqueeze(0);
+    auto hidden = model.forward_hidden(tokens).squeeze(0);  // (T, H)
+    loss = loss + model.token_loss(hidden.narrow(0, 0, int64_t(row.size()) - 1),
+                                   tokens.squeeze(0).narrow(0, 1, int64_t(row.size()) - 1));
+  }
+  loss.backward();
+  auto want = SafetensorsFile::open(tmp / "grads.safetensors");
+  size_t compared = 0;
+  for (const auto& [name, p] : model.base_parameters()) {
+    const TensorView& v = want->get(name);
+    auto ref = torch::from_blob(const_cast<uint8_t*>(v.data), v.shape, torch::kFloat32);
+    ASSERT_TRUE(p.grad().defined()) << name;
+    const double scale = ref.abs().max().item<double>() + 1e-6;
+    EXPECT_LT((p.grad() - ref).abs().max().item<double>() / scale, 1e-4) << name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, want->tensors().size());
+  // Frozen again: the LoRA path's custom head loss gives the same value.
+  model.set_base_trainable(false);
+  torch::NoGradGuard no_grad;
+  auto tokens = torch::tensor(rows[1]).unsqueeze(0);
+  auto hidden = model.forward_hidden(tokens).squeeze(0);
+  auto frozen = model.token_loss(hidden.narrow(0, 0, 7), tokens.squeeze(0).narrow(0, 1, 7));
+  model.set_base_trainable(true);
+  auto trainable = model.token_loss(hidden.narrow(0, 0, 7), tokens.squeeze(0).narrow(0, 1, 7));
+  EXPECT_NEAR(frozen.item<double>(), trainable.item<double>(), 1e-4);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tied, FullParameterGradients, ::testing::Values(false, true));
+
+// A dataset of 6 motions (4 train) with captions and codes.
+void tiny_dataset(MotionsFile* m, CodesFile* c) {
+  m->ids = {"a", "b", "c", "d", "e", "f"};
+  m->feature_dim = 263;
+  m->offsets = {0, 1, 2, 3, 4, 5, 6};
+  m->features.assign(6 * 263, 0.f);
+  const char* caps[] = {"a person walks forward.", "someone jumps twice.", "a person waves.",
+                        "a person squats.", "held out one.", "held out two."};
+  for (int i = 0; i < 6; ++i) {
+    m->caption_text.push_back(caps[i]);
+    m->caption_tokens.push_back("");
+    m->caption_motion.push_back(i);
+    m->caption_start.push_back(0);
+    m->caption_end.push_back(0);
+  }
+  m->splits = {{"train", {0, 1, 2, 3}}, {"val", {4}}, {"test", {5}}};
+  c->ids = m->ids;
+  c->offsets = {0};
+  for (int i = 0; i < 6; ++i) {
+    for (int k = 0; k < 5; ++k) c->codes.push_back(int16_t(10 * i + k));
+    c->offsets.push_back(int64_t(c->codes.size()));
+    c->motion.push_back(i);
+    c->start.push_back(0);
+  }
+  c->splits = {{"train", {0, 1, 2, 3}}, {"val", {4}}, {"test", {5}}};
+}
+
+TEST(PretrainCorpus, OnlyTrainTextNeverTheTask) {
+  MotionsFile m;
+  CodesFile c;
+  tiny_dataset(&m, &c);
+  const PretrainCorpus corpus(m, c, "x", 7);
+  std::set<std::string> kinds;
+  for (int64_t i = 0; i < 300; ++i) {
+    const std::string d = corpus.document(i);
+    EXPECT_EQ(d, corpus.document(i));  // a pure function of the index
+    EXPECT_EQ(d.find("held out"), std::string::npos) << d;     // train split only
+    EXPECT_EQ(d.find("Instruction"), std::string::npos) << d;  // never the template
+    EXPECT_EQ(d.find("Motion Token"), std::string::npos) << d;
+    EXPECT_EQ(d.find("40,41"), std::string::npos) << d;        // val codes
+    const bool codes = d.find_first_not_of("0123456789,\n") == std::string::npos;
+    const bool text = d.find_first_of("0123456789") == std::string::npos;
+    EXPECT_TRUE(codes || text) << "a caption beside codes: " << d;
+    kinds.insert(codes ? (d.find('\n') != std::string::npos ? "repeat" : "codes") : "captions");
+  }
+  EXPECT_EQ(kinds, (std::set<std::string>{"captions", "codes", "repeat"}));
+}
+
+TEST(PretrainBase, TheLossFalls) {
+  MG_REQUIRE_FIXTURES();
+  MotionsFile m;
+  CodesFile c;
+  tiny_dataset(&m, &c);
+  const PretrainCorpus corpus(m, c, "x", 7);
+  const Tokenizer tok(test::fixture("llama/tokenizer.model"));
+  LlamaConfig cfg = tiny(false);
+  cfg.vocab_size = tok.vocab_size();
+  LlamaModel model(cfg, random_llama_weights(cfg, 3), torch::kFloat32, "test");
+  BaseLmOptions o;
+  o.pretrain_steps = 40;
+  o.pretrain_batch = 8;
+  o.pretrain_micro_batch = 4;
+  o.pretrain_warmup = 5;
+  o.pretrain_lr = 3e-3;
+  const PretrainReport r = pretrain_base(model, corpus, tok, o);
+  EXPECT_EQ(r.steps, 40);
+  EXPECT_LT(r.last_loss, 0.7 * r.first_loss) << r.first_loss << " -> " << r.last_loss;
+  for (const auto& [name, p] : model.base_parameters()) EXPECT_FALSE(p.requires_grad()) << name;
+}
+
+}  // namespace
+}  // namespace mg
