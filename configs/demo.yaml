@@ -1,5 +1,7 @@
-# The embedded default: the whole pipeline on bundled synthetic data with tiny models,
-# sized for a 2-core machine (`motiongpt pipeline run` without a file runs this).
+# The embedded default: the whole pipeline on bundled synthetic data with small models,
+# sized for a 2-core machine (`motiongpt pipeline run` without a file runs this) and
+# measured end to end: a trained evaluator, FID / R-Precision against real and
+# random-code motions, and pose conditions against text-only prompts.
 # Every key not given keeps its default; `motiongpt config show` prints them all.
 run:
   name: demo
@@ -11,8 +13,27 @@ data:
   source: synthetic          # procedural: 10 action families, parameters in the captions
   stats: dataset
   synthetic:
-    clips_per_family: 24
-    val_fraction: 0.1
+    clips_per_family: 80     # 600 train / 100 val / 100 test clips
+    val_fraction: 0.125
+    framing: 0.75            # uncaptioned idle lead-in and tail: conditions carry information
+
+evaluator_train:             # no released evaluator fits the demo data: train one
+  enabled: true
+  ranks: 2
+  word_dim: 64               # demo size; the T2M evaluator's is 300 / 512 / 1024 / 512
+  text_hidden: 128
+  movement_hidden: 128
+  movement_latent: 128
+  motion_hidden: 128
+  embedding: 128
+  movement_steps: 600
+  movement_lr: 1.0e-3
+  steps: 1200
+  lr: 1.0e-3
+  global_batch: 32
+  micro_batch: 16
+  val_every: 300
+  checkpoint_every: 600
 
 vqvae:
   model:                     # demo size; the paper's is 512 codes x 512, width 512, depth 3
@@ -33,37 +54,41 @@ vqvae:
 
 instruct:
   train_tokenizer: true      # the LLaMA tokenizer can not ship: train a small BPE one
-  tokenizer_vocab_size: 512
+  tokenizer_vocab_size: 1024
+  tokenizer_code_pieces: true  # one piece per code: copying a condition is copying a token
   tasks: [t2m, init, last, key]
   captions: one_per_task
 
 base_lm:
-  create: true               # no weights ship: a small random LLaMA in the HF layout
-  hidden_size: 128
+  create: true               # no weights ship: a small LLaMA in the HF layout,
+  hidden_size: 128           # pretrained here on the train captions and code lists
   intermediate_size: 352
   layers: 4
   heads: 4
   kv_heads: 2
+  pretrain_steps: 300
 
 model:
   dir: base_lm
   compute_dtype: float32
 
-lora:                        # every projection: the base is random, not pretrained
+lora:                        # every projection of the small base
   rank: 16
   alpha: 32
   targets: [q_proj, k_proj, v_proj, o_proj, gate_proj, up_proj, down_proj]
 
 finetune:
   ranks: 2                   # pipeline run re-launches finetune under mpirun -np 2
-  steps: 400
+  steps: 1200
   global_batch: 16
-  micro_batch: 4
-  warmup_steps: 40
-  val_every: 100
-  val_examples: 64
-  log_every: 20
-  checkpoint_every: 100
+  micro_batch: 8
+  warmup_steps: 60
+  schedule: cosine
+  min_lr: 3.0e-4
+  val_every: 200
+  val_examples: 128
+  log_every: 50
+  checkpoint_every: 400
 
 generate:
   tasks: [t2m, init, last, key]
@@ -71,5 +96,9 @@ generate:
   render_size: 320
 
 evaluate:
-  max_items: 24
+  evaluator: evaluator       # the folder evaluator-train wrote
+  repeats: 5
+  max_items: 64              # of the 100 test motions, for time
   tasks: [init, last, key]
+  mm_texts: 16
+  mm_generations: 10

@@ -45,9 +45,10 @@ finetune:                      # paper: lr 3e-3, batch 256 in micro-batches of 4
   weight_decay: 0.01
 
 evaluate:
-  repeats: 3
-  evaluator: evaluator.safetensors          # from `motiongpt evaluator-import`
-  evaluator_mean: /data/t2m/Comp_v6_KLD01/meta/mean.npy
-  evaluator_std: /data/t2m/Comp_v6_KLD01/meta/std.npy
-  glove_vectors: /data/glove/our_vab_data.npy
-  glove_words: /data/glove/our_vab_words.txt
+  repeats: 20                  # the paper's protocol: 20 repeats, MultiModality on
+  # The released T2M evaluator, installed once with
+  #   motiongpt evaluator-import --weights t2m_evaluator.safetensors \
+  #     --mean /data/t2m/Comp_v6_KLD01/meta/mean.npy --std /data/t2m/Comp_v6_KLD01/meta/std.npy \
+  #     --glove-vectors /data/glove/our_vab_data.npy --glove-words /data/glove/our_vab_words.txt \
+  #     --output runs/humanml3d-13b/evaluator
+  evaluator: evaluator         # a folder in the work dir (docs/formats.md)

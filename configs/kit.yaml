@@ -28,5 +28,9 @@ finetune:
   global_batch: 256
   micro_batch: 4
 
+evaluator_train:               # no released KIT evaluator with GloVe here: train one on the data
+  enabled: true
+
 evaluate:
-  repeats: 3
+  repeats: 20
+  evaluator: evaluator         # written by evaluator-train (or by evaluator-import)

@@ -1,6 +1,7 @@
 # Test suites: one folder per component (tests/<library>_<component>/ or tests/e2e/).
-# mg_test(<name> LABELS unit|integration|mpi DEPS <targets> [SOURCES ...]) builds one
-# GoogleTest executable from the folder's *.cpp and registers its cases with CTest.
+# mg_test(<name> LABELS unit|integration|mpi DEPS <targets> [SOURCES ...] [TIMEOUT s]
+# [COST c]) builds one GoogleTest executable from the folder's *.cpp and registers its
+# cases with CTest (a high COST starts a long case first, beside the short ones).
 # Tests find the shared fixtures through MOTIONGPT_FIXTURES and the built CLI through
 # MOTIONGPT_BIN; tests/common/ holds helpers (fixture lookup, temp dirs, python oracles).
 add_library(mg_test_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_env.cpp)
@@ -12,7 +13,7 @@ target_compile_definitions(mg_test_common PRIVATE
     MOTIONGPT_BIN_DEFAULT="$<TARGET_FILE:motiongpt>")
 
 function(mg_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;DEPS;SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;COST" "LABELS;DEPS;SOURCES" ${ARGN})
   if(ARG_SOURCES)
     set(srcs ${ARG_SOURCES})
   else()
@@ -23,10 +24,13 @@ function(mg_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
+  if(NOT ARG_COST)
+    set(ARG_COST 0)
+  endif()
   gtest_discover_tests(${name}
       DISCOVERY_MODE PRE_TEST
       DISCOVERY_TIMEOUT 60
-      PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+      PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} COST ${ARG_COST}
                  ENVIRONMENT "MOTIONGPT_FIXTURES=${MOTIONGPT_FIXTURES};MOTIONGPT_BIN=$<TARGET_FILE:motiongpt>;OMP_NUM_THREADS=1")
 endfunction()
 

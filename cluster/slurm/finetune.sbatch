@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# LoRA fine-tuning on a Slurm cluster: one rank per GPU, requeued on preemption and
-# before the time limit, resuming bit-exactly from the newest valid checkpoint.
+# LoRA fine-tuning (or, with STAGE=evaluator-train, the evaluator's training: the other
+# data-parallel recipe) on a Slurm cluster: one rank per GPU, requeued on preemption
+# and before the time limit, resuming bit-exactly from the newest valid checkpoint.
 #
 #   sbatch --nodes=2 cluster/slurm/finetune.sbatch configs/humanml3d.yaml
-#   CONFIG=... RUN_DIR=... sbatch cluster/slurm/finetune.sbatch
+#   STAGE=evaluator-train sbatch cluster/slurm/finetune.sbatch configs/kit.yaml
+#   CONFIG=... sbatch cluster/slurm/finetune.sbatch
 #
 # How a stop looks: Slurm sends SIGTERM to every rank (preemption with
 # PreemptMode=REQUEUE, or --signal below shortly before the time limit). Each rank
@@ -26,6 +28,11 @@ set -euo pipefail
 
 CONFIG=${1:-${CONFIG:?pass the config file as the first argument or in CONFIG}}
 MOTIONGPT=${MOTIONGPT:-motiongpt}
+STAGE=${STAGE:-finetune}
+case "$STAGE" in
+  finetune|evaluator-train) ;;
+  *) echo "STAGE must be finetune or evaluator-train, got '$STAGE'" >&2; exit 2 ;;
+esac
 
 echo "$(date -u +%FT%TZ) job $SLURM_JOB_ID restart ${SLURM_RESTART_COUNT:-0}: $SLURM_NNODES nodes x $SLURM_NTASKS_PER_NODE ranks"
 
@@ -33,16 +40,16 @@ echo "$(date -u +%FT%TZ) job $SLURM_JOB_ID restart ${SLURM_RESTART_COUNT:-0}: $S
 # Slurm's KillWait/GraceTime — not a launcher's short timeout — bounds the save.
 set +e
 srun --kill-on-bad-exit=1 --mpi=pmix --cpu-bind=cores \
-  "$MOTIONGPT" finetune --config "$CONFIG" --resume auto \
+  "$MOTIONGPT" "$STAGE" --config "$CONFIG" --resume auto \
   --set run.device=cuda --set run.threads="$SLURM_CPUS_PER_TASK"
 status=$?
 set -e
 
 case "$status" in
-  0) echo "fine-tuning complete" ;;
+  0) echo "$STAGE complete" ;;
   75) echo "stopped with a checkpoint saved; requeueing job $SLURM_JOB_ID"
       scontrol requeue "$SLURM_JOB_ID"
       status=0 ;;
-  *) echo "fine-tuning failed (exit $status); the last complete checkpoint is intact" >&2 ;;
+  *) echo "$STAGE failed (exit $status); the last complete checkpoint is intact" >&2 ;;
 esac
 exit "$status"

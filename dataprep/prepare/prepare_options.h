@@ -12,6 +12,12 @@ struct SyntheticOptions {
   // and (drawn apart) that end blending into one: the text then does not tell the first
   // and last poses, so pose conditions carry information (0 = actions only).
   double framing = 0.75;
+  // Copies of every action clip, each with its own framing draw and the same captions
+  // (ids "<family>_<index>" then "<family>_<index>_f<k>"): with more than one, a caption
+  // no longer tells a training sequence's first and last poses, so a model that
+  // memorises captions cannot reproduce them and must read the condition. Copies share
+  // the clip's split.
+  int framings = 1;
 };
 
 struct BvhOptions {

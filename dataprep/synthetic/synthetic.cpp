@@ -35,11 +35,17 @@ void validate(const SyntheticOptions& o) {
         .field("data.synthetic.val_fraction");
   if (!(o.framing >= 0 && o.framing <= 1))
     throw bad_input("must be in [0, 1]").field("data.synthetic.framing");
+  if (o.framings < 1 || o.framings > 64)
+    throw bad_input("must be in [1, 64], got " + std::to_string(o.framings)).field("data.synthetic.framings");
 }
 
-std::string clip_id(int family, int index) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%s_%04d", families()[family].name, index);
+// Copy 0 keeps the id (and the framing stream) of a dataset without copies.
+std::string clip_id(int family, int index, int copy) {
+  char buf[80];
+  if (copy == 0)
+    std::snprintf(buf, sizeof buf, "%s_%04d", families()[family].name, index);
+  else
+    std::snprintf(buf, sizeof buf, "%s_%04d_f%d", families()[family].name, index, copy);
   return buf;
 }
 
@@ -61,20 +67,24 @@ const std::vector<std::string>& synthetic_families() {
 
 int64_t synthetic_clip_count(const SyntheticOptions& opts) {
   validate(opts);
-  return static_cast<int64_t>(families().size()) * opts.clips_per_family;
+  return static_cast<int64_t>(families().size()) * opts.clips_per_family * opts.framings;
 }
 
 RawClip synthetic_clip(const SyntheticOptions& opts, int64_t k) {
   if (k < 0 || k >= synthetic_clip_count(opts))
     throw internal_error("synthetic clip index " + std::to_string(k) + " out of range");
-  const int family = static_cast<int>(k / opts.clips_per_family);
-  const int index = static_cast<int>(k % opts.clips_per_family);
+  const int64_t per_family = int64_t(opts.clips_per_family) * opts.framings;
+  const int family = static_cast<int>(k / per_family);
+  const int index = static_cast<int>(k % per_family / opts.framings);
+  const int copy = static_cast<int>(k % opts.framings);
   synth::Rng rng(static_cast<uint64_t>(opts.seed), family, index);
   synth::SynthClip made;
   families()[family].build(rng, &made);
-  synth::Rng framing(static_cast<uint64_t>(opts.seed), kFramingStream + family, index);
+  const uint64_t stream = kFramingStream + uint64_t(family);
+  synth::Rng framing = copy == 0 ? synth::Rng(uint64_t(opts.seed), {stream, uint64_t(index)})
+                                 : synth::Rng(uint64_t(opts.seed), {stream, uint64_t(index), uint64_t(copy)});
   RawClip clip;
-  clip.id = clip_id(family, index);
+  clip.id = clip_id(family, index, copy);
   clip.source_file = "synthetic(seed=" + std::to_string(opts.seed) + ")/" + clip.id;
   synth::write_positions(synth::frame(framing, made.action, opts.framing), &clip);
   clip.captions = std::move(made.captions);
@@ -93,7 +103,8 @@ std::map<std::string, std::vector<std::string>> synthetic_splits(const Synthetic
     for (int i = 0; i < n_val; ++i) which[order[i]] = 'v';
     for (int i = n_val; i < std::min(n, 2 * n_val); ++i) which[order[i]] = 'e';
     for (int i = 0; i < n; ++i)
-      splits[which[i] == 'v' ? "val" : which[i] == 'e' ? "test" : "train"].push_back(clip_id(f, i));
+      for (int copy = 0; copy < opts.framings; ++copy)
+        splits[which[i] == 'v' ? "val" : which[i] == 'e' ? "test" : "train"].push_back(clip_id(f, i, copy));
   }
   return splits;
 }

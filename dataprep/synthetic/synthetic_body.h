@@ -51,6 +51,7 @@ void pose_to_positions(const Pose& pose, double* out);
 class Rng : public SplitMix64 {
  public:
   Rng(uint64_t seed, uint64_t family, uint64_t index) : SplitMix64(seed, {family, index}) {}
+  Rng(uint64_t seed, std::initializer_list<uint64_t> key) : SplitMix64(seed, key) {}
   int pick(int n) { return int(below(uint64_t(n))); }  // [0, n)
 };
 

@@ -21,6 +21,7 @@ void bind(Binder& b, PrepareOptions& o) {
     s.field("seed", o.synthetic.seed).min(0);
     s.field("val_fraction", o.synthetic.val_fraction).min(0.0).max(0.45);
     s.field("framing", o.synthetic.framing).min(0.0).max(1.0);
+    s.field("framings", o.synthetic.framings).min(1).max(64);
   });
   b.section("bvh", [&](Binder& s) {
     s.field("dir", o.bvh.dir);

@@ -87,6 +87,7 @@ Stage make_evaluator_train_stage() {
       "evaluator_train.ranks. SIGTERM/SIGINT: checkpoint, exit 75; run again to resume.";
   s.in_pipeline = true;
   s.sections = {"evaluator_train"};
+  s.excluded_keys = kNotInResult;
   s.flags = {{"resume", "auto | never | a checkpoint directory (default: evaluator_train.resume)", true, ""}};
   s.inputs = [](const Config& c) {
     std::vector<std::string> in;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "core/error.h"
@@ -147,6 +148,38 @@ TEST(Synthetic, SplitsAreDisjointCompleteAndPerFamily) {
   EXPECT_NE(synthetic_splits(o).at("val"), splits.at("val"));
 }
 
+// Copies of an action share its captions and split but not its framing; copy 0 is the
+// clip of a dataset without copies.
+TEST(Synthetic, FramingCopiesShareActionCaptionsAndSplit) {
+  SyntheticOptions one = options(6);
+  one.framing = 1.0;
+  SyntheticOptions three = one;
+  three.framings = 3;
+  ASSERT_EQ(synthetic_clip_count(three), 3 * synthetic_clip_count(one));
+  const auto splits = synthetic_splits(three);
+  std::map<std::string, std::string> split_of;
+  for (const auto& [name, ids] : splits)
+    for (const std::string& id : ids) split_of[id] = name;
+  ASSERT_EQ(split_of.size(), size_t(synthetic_clip_count(three)));
+  for (int64_t k = 0; k < synthetic_clip_count(one); ++k) {
+    const RawClip plain = synthetic_clip(one, k);
+    const RawClip c0 = synthetic_clip(three, 3 * k);
+    EXPECT_EQ(c0.id, plain.id);
+    EXPECT_EQ(c0.positions, plain.positions) << plain.id;
+    std::set<std::vector<double>> first_frames = {
+        std::vector<double>(c0.positions.begin(), c0.positions.begin() + c0.joints * 3)};
+    for (int copy = 1; copy < 3; ++copy) {
+      const RawClip c = synthetic_clip(three, 3 * k + copy);
+      EXPECT_EQ(c.id, plain.id + "_f" + std::to_string(copy));
+      ASSERT_EQ(c.captions.size(), plain.captions.size());
+      for (size_t i = 0; i < c.captions.size(); ++i) EXPECT_EQ(c.captions[i].text, plain.captions[i].text);
+      EXPECT_EQ(split_of.at(c.id), split_of.at(plain.id)) << c.id;
+      first_frames.insert(std::vector<double>(c.positions.begin(), c.positions.begin() + c.joints * 3));
+    }
+    EXPECT_EQ(first_frames.size(), 3u) << plain.id << ": copies with the same first pose";
+  }
+}
+
 TEST(Synthetic, BadOptionsNameTheKey) {
   SyntheticOptions o;
   o.clips_per_family = 0;
@@ -162,6 +195,13 @@ TEST(Synthetic, BadOptionsNameTheKey) {
   EXPECT_THROW(synthetic_splits(o), Error);
   o.val_fraction = 0.1;
   EXPECT_THROW(synthetic_clip(o, synthetic_clip_count(o)), Error);
+  o.framings = 0;
+  try {
+    synthetic_clip_count(o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("data.synthetic.framings"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // `motiongpt pipeline run configs/demo.yaml` end to end: every stage's output opens in
 // its own ecosystem's tools (h5py, numpy, Pillow), the renders are valid images, a
-// second run skips every stage, and the initial- and last-pose tasks reconstruct their
-// condition better than text-only prompts (Table 5's direction; the key-pose margin is
-// small on the demo, so it is recorded, not asserted).
+// second run skips every stage, and the report shows what the demo must: the trained
+// evaluator ranks real motions well, text is followed (R-Precision against real motions,
+// FID against random codes) and the initial pose is honoured.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,20 +51,51 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
   ASSERT_EQ(check.exit_code, 0) << check.output;
   EXPECT_TRUE(std::filesystem::exists(work + "/evaluate/report.md"));
 
-  // Pose consistency is computed for every pose task, with and without the condition, and
-  // every answer parses. The direction of the margins is recorded but not asserted: with
-  // the demo's random base model and 400 LoRA steps it flips with rounding-level changes
-  // of the kernels (three builds gave init -47% / +31% / -29%, last -23% / -5% / +6%).
+  // The paper's two claims, on the demo's seed (docs/method.md#evaluation): targets of
+  // the demo, each of which an ignored text or an ignored condition would fail.
   Json report = Json::parse(read_file(work + "/evaluate/report.json"), "report.json");
+  auto metric = [&](const std::string& row, const std::string& name) {
+    for (const Json& r : report.at("motion_metrics").as_array())
+      if (r.at("name").as_string() == row) return r.at("metrics").at(name).at("mean").as_double();
+    ADD_FAILURE() << "no row " << row;
+    return std::nan("");
+  };
+  // The demo's own evaluator ranks real test motions well above chance (3/32).
+  Json evaluator = Json::parse(read_file(work + "/evaluator/report.json"), "evaluator report.json");
+  const double evaluator_top3 = evaluator.at("real_motions").at("test").at("r_precision_top3").as_double();
+  RecordProperty("evaluator_real_top3", std::to_string(evaluator_top3));
+  EXPECT_GE(evaluator_top3, 0.6);
+  // Text is followed: R-Precision at least half of the real motions', FID at most a third
+  // of random codes'.
+  const double real_top3 = metric("Real motion", "R-Precision top-3");
+  const double text_top3 = metric("Text-only", "R-Precision top-3");
+  const double text_fid = metric("Text-only", "FID"), random_fid = metric("Random codes", "FID");
+  RecordProperty("text_only", "top-3 " + std::to_string(text_top3) + " (real " + std::to_string(real_top3) +
+                                  "), FID " + std::to_string(text_fid) + " (random " + std::to_string(random_fid) + ")");
+  EXPECT_GE(text_top3, 0.5 * real_top3);
+  EXPECT_LE(text_fid, random_fid / 3);
+  // Conditions: every task is measured and every answer parses. The initial pose is
+  // honoured (reproduced, most of the gap to the VQ floor closed, Recon below text-only);
+  // the last- and key-pose margins are recorded, not asserted: the demo's small model
+  // does not yet learn them (README, "What the demo shows").
   std::set<std::string> tasks;
   for (const Json& t : report.at("pose_consistency").as_array()) {
     const std::string task = t.at("task").as_string();
     tasks.insert(task);
     const double cond = t.at("recon").at("mean").as_double();
     const double text = t.at("recon_text_only").at("mean").as_double();
-    RecordProperty(task + "_recon", std::to_string(cond) + " vs text-only " + std::to_string(text));
-    EXPECT_TRUE(std::isfinite(cond) && cond > 0) << task;
-    EXPECT_TRUE(std::isfinite(text) && text > 0) << task;
+    const double reproduced = t.at("condition_reproduced").at("mean").as_double();
+    const double gap = t.at("gap_closed").at("mean").as_double();
+    RecordProperty(task, "recon " + std::to_string(cond) + " vs text-only " + std::to_string(text) + ", reproduced " +
+                             std::to_string(reproduced) + ", gap closed " + std::to_string(gap));
+    EXPECT_TRUE(std::isfinite(cond) && std::isfinite(text) && std::isfinite(reproduced)) << task;
+    EXPECT_EQ(t.at("parse_failures").as_int(), 0) << task;
+    EXPECT_EQ(t.at("parse_failures_text_only").as_int(), 0) << task;
+    if (task == "init") {
+      EXPECT_LT(cond, text);
+      EXPECT_GE(reproduced, 0.9);
+      EXPECT_GE(gap, 0.5);
+    }
   }
   EXPECT_EQ(tasks, (std::set<std::string>{"init", "last", "key"}));
 

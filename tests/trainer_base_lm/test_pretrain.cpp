@@ -7,6 +7,7 @@
 #include <set>
 
 #include "checkpoints/safetensors/safetensors.h"
+#include "core/atomic_file.h"
 #include "core/json.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"
@@ -162,6 +163,35 @@ TEST(PretrainBase, TheLossFalls) {
   EXPECT_EQ(r.steps, 40);
   EXPECT_LT(r.last_loss, 0.7 * r.first_loss) << r.first_loss << " -> " << r.last_loss;
   for (const auto& [name, p] : model.base_parameters()) EXPECT_FALSE(p.requires_grad()) << name;
+}
+
+// A base loaded from its folder aliases the read-only file mapping; making it trainable
+// gives it memory of its own, so the optimizer's in-place updates work and the file
+// keeps its bytes.
+TEST(PretrainBase, AMappedBaseBecomesTrainableAndTheFileStaysIntact) {
+  MG_REQUIRE_FIXTURES();
+  test::TempDir tmp("mapped-base");
+  const Tokenizer tok(test::fixture("llama/tokenizer.model"));
+  LlamaConfig cfg = tiny(false);
+  cfg.vocab_size = tok.vocab_size();
+  write_random_llama(tmp / "m", cfg, 3, DType::F32);
+  const std::string file_before = read_file(tmp / "m/model.safetensors");
+  ModelOptions mo;
+  mo.dir = tmp / "m";
+  mo.compute_dtype = "float32";
+  LoadedLlama loaded = load_llama(mo.dir, mo, nullptr);
+  MotionsFile m;
+  CodesFile c;
+  tiny_dataset(&m, &c);
+  BaseLmOptions o;
+  o.pretrain_steps = 3;
+  o.pretrain_batch = 4;
+  o.pretrain_micro_batch = 4;
+  o.pretrain_warmup = 1;
+  const torch::Tensor embed_before = loaded.model->base_parameters().front().second.clone();
+  pretrain_base(*loaded.model, PretrainCorpus(m, c, "x", 7), tok, o);
+  EXPECT_FALSE(torch::equal(loaded.model->base_parameters().front().second, embed_before));
+  EXPECT_EQ(read_file(tmp / "m/model.safetensors"), file_before);
 }
 
 }  // namespace

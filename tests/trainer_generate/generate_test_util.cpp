@@ -105,6 +105,7 @@ std::vector<PromptSpec> mixed_prompts(int64_t n) {
     p.name = "p" + std::to_string(i);
     p.text = texts[i % 5];
     p.task = tasks[(i / 5) % 5];
+    p.seed_key = uint64_t(i);  // each prompt its own sampling stream, as a prompt file gives
     if (p.task != TaskKind::T2M)
       for (int64_t k = 0; k < 1 + i % 3; ++k) p.condition.push_back((i * 31 + k * 97) % kTinyCodebook);
     out.push_back(std::move(p));

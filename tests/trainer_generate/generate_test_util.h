@@ -43,7 +43,8 @@ TinyWorld make_tiny_world(const std::string& dir, const std::string& tokenizer, 
 // A job on `w` writing to <w.dir>/out: float32 compute, CPU, no adapter, small renders.
 GenerateJob tiny_job(const TinyWorld& w);
 
-// n prompts over the five tasks with short captions and valid condition codes.
+// n prompts over the five tasks with short captions and valid condition codes; prompt i
+// samples from stream i (seed_key).
 std::vector<PromptSpec> mixed_prompts(int64_t n);
 
 }  // namespace mg::test

@@ -23,7 +23,7 @@
 namespace mg {
 namespace {
 
-constexpr uint64_t kOrderStream = 31, kRandomCodesStream = 32, kHalvesStream = 33, kDiversityStream = 34,
+constexpr uint64_t kOrderStream = 31, kRandomCodesStream = 32, kDiversityStream = 34,
                    kMmStream = 35;
 constexpr size_t kAnswerChunk = 64;  // prompts answered between progress updates
 
@@ -105,19 +105,12 @@ class Scorer {
     return ev_.embed_motions(views);
   }
 
-  // FID against the ground truth (or, for the real row, between two random halves of
-  // it), R-Precision and MM-Dist against the repeat's captions, Diversity.
+  // FID against the ground truth (none for the real row: it is the reference, and FID
+  // between two halves of a few hundred motions measures the sample size, not the
+  // motions), R-Precision and MM-Dist against the repeat's captions, Diversity.
   std::map<std::string, double> score(const torch::Tensor& emb, uint64_t seed, bool real) const {
     std::map<std::string, double> m;
-    if (real) {
-      SplitMix64 rng(seed, {kHalvesStream});
-      auto perm = torch::tensor(shuffled_range(emb.size(0), rng));
-      const int64_t half = emb.size(0) / 2;
-      m["FID"] = frechet_distance(emb.index_select(0, perm.narrow(0, 0, half)),
-                                  emb.index_select(0, perm.narrow(0, half, half)));
-    } else {
-      m["FID"] = frechet_distance(gt_, emb);
-    }
+    if (!real) m["FID"] = frechet_distance(gt_, emb);
     const RetrievalScore r = score_retrieval(texts_.index_select(0, order_), emb.index_select(0, order_),
                                              int(o_.batch), "evaluate.batch");
     m["R-Precision top-1"] = r.top1;
@@ -170,6 +163,8 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
   EvaluateReport report;
   report.items = int64_t(n);
   report.repeats = o.repeats;
+  report.split = o.split;
+  report.pool = o.batch;
   if (!in.evaluator) {
     report.evaluator_note = "No evaluator is configured (evaluate.evaluator), so FID, R-Precision, MM-Dist, "
                             "Diversity and MultiModality were not computed: train one with evaluator-train "

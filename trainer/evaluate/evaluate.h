@@ -68,6 +68,8 @@ struct EvaluateReport {
   std::vector<SampleAnswer> samples;
   std::string evaluator_note;        // why rows are absent
   int64_t items = 0, repeats = 0;
+  std::string split = "test";        // where the items come from
+  int64_t pool = 32;                 // R-Precision pool size (evaluate.batch)
 };
 
 // What an evaluation measures against: the items, the VQ-VAE decoder (for the answers'

@@ -60,7 +60,7 @@ Json value_json(const MetricValue& v) {
 
 std::string report_markdown(const EvaluateReport& r, const std::string& title) {
   const int reps = int(r.repeats);
-  std::string md = "# " + title + "\n\n" + std::to_string(r.items) + " test motions, " + std::to_string(r.repeats) +
+  std::string md = "# " + title + "\n\n" + std::to_string(r.items) + " " + r.split + " motions, " + std::to_string(r.repeats) +
                    " repeat(s)" + (reps > 1 ? "; values are mean ± 95% interval over repeats" : "") + ".\n\n";
   md += "## Text-to-motion and pose-conditioned generation (paper Tables 1-2)\n\n";
   if (r.rows.empty()) {
@@ -79,9 +79,10 @@ std::string report_markdown(const EvaluateReport& r, const std::string& title) {
         if (row.name == p.row) paper = p.values;
       md += " | " + paper + " |\n";
     }
-    md += "\nReference rows: real test motions (FID between two random halves of them), the VQ-VAE's "
-          "reconstruction of their codes (the best a code sequence can do), and motions decoded from "
-          "uniformly random codes (what ignoring the text gives). R-Precision in pools of 32. The paper's "
+    md += "\nReference rows: the real motions (the evaluator's ceiling; no FID, they are its reference), the "
+          "VQ-VAE's reconstruction of their codes (the best a code sequence can do), and motions decoded from "
+          "uniformly random codes (what ignoring the text gives). R-Precision in pools of " +
+          std::to_string(r.pool) + ". The paper's "
           "numbers are MotionGPT-13B on HumanML3D with the released evaluator: compare directions, not "
           "values.\n\n";
   }
@@ -122,6 +123,8 @@ void write_report(const std::string& dir, const EvaluateReport& r) {
   j["format"] = "motiongpt.evaluate_report";
   j["version"] = 2;
   j["items"] = r.items;
+  j["split"] = r.split;
+  j["r_precision_pool"] = r.pool;
   j["repeats"] = r.repeats;
   Json rows = Json::array();
   for (const MotionRow& row : r.rows) {

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <numeric>
-#include <random>
 
 #include "core/error.h"
+#include "core/random.h"
 
 namespace mg {
 namespace {
@@ -78,11 +78,8 @@ std::vector<int64_t> sample_without_replacement(int64_t n, int64_t count, uint64
   if (count > n) throw internal_error("sample_without_replacement: count > n");
   std::vector<int64_t> idx(static_cast<size_t>(n));
   std::iota(idx.begin(), idx.end(), 0);
-  std::mt19937_64 rng(seed);
-  for (int64_t i = 0; i < count; ++i) {
-    std::uniform_int_distribution<int64_t> pick(i, n - 1);
-    std::swap(idx[size_t(i)], idx[size_t(pick(rng))]);
-  }
+  SplitMix64 rng(seed);  // the project's generator: the same draws with any standard library
+  for (int64_t i = 0; i < count; ++i) std::swap(idx[size_t(i)], idx[size_t(rng.between(i, n - 1))]);
   idx.resize(size_t(count));
   return idx;
 }

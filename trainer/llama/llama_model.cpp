@@ -284,7 +284,15 @@ void LlamaModel::set_base_trainable(bool on) {
     if (on && t.scalar_type() != torch::kFloat32)
       throw bad_input("full-parameter training needs float32 weights; " + name + " is " +
                       std::string(c10::toString(t.scalar_type())));
-    torch::Tensor(t).set_requires_grad(on);
+    torch::Tensor w(t);
+    if (on) {
+      // A loaded base is a read-only mapping of its file: give every tensor storage of
+      // its own before an optimizer writes to it (set_ swaps the storage under every
+      // handle the model holds).
+      torch::NoGradGuard no_grad;
+      w.set_(w.clone());
+    }
+    w.set_requires_grad(on);
   }
 }
 

@@ -115,7 +115,8 @@ class LlamaModel : public torch::nn::Module {
       const std::function<bool(const std::string&)>& wanted = nullptr) const;
   // HF name -> the base tensors themselves (no LoRA), and making all of them trainable:
   // full-parameter training of a small base (the demo's pretraining). Needs float32
-  // tensors the model owns (not a read-only mapping of a file): mg::Error otherwise.
+  // weights (mg::Error otherwise); turning it on first copies every base tensor into
+  // memory of its own, so a base mapped from its file can be trained too.
   std::vector<std::pair<std::string, torch::Tensor>> base_parameters() const;
   void set_base_trainable(bool on);
   const LlamaConfig& config() const { return config_; }

@@ -35,7 +35,7 @@ struct VqvaeTrainOptions {
   double beta1 = 0.9, beta2 = 0.99;
   double weight_decay = 0.0;
   double eps = 1e-8;
-  int warmup_steps = 1000;    // lr = lr*(s+1)/(warmup+1) for s < warmup_steps
+  int warmup_steps = 1000;    // lr * (s+1) / warmup_steps for s < warmup_steps (LrSchedule)
   std::vector<int> milestones = {201000};  // absolute steps where lr *= gamma
   double gamma = 0.05;
   double commit_weight = 0.02;

@@ -29,7 +29,7 @@ struct VqvaeTrainJob {
   VqvaeOptions opts;
   uint64_t seed = 1234;
   std::string device = "cpu";   // cpu | cuda
-  int threads = 0;              // 0 = libtorch default
+  int threads = 0;              // compute threads; 0 = this node's cores shared by its ranks
   // The settings that decide the weights, one "key: value" line each (the stage's
   // result config): a resume refuses a checkpoint whose fingerprint differs.
   std::string fingerprint;
