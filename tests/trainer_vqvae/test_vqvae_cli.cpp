@@ -36,6 +36,19 @@ std::string write_config(const test::TempDir& dir, const std::string& work, int 
 
 std::string cli(const std::string& args) { return test::motiongpt_bin() + " " + args + " 2>&1"; }
 
+// Prepares the data in `a`, gives `b` the same motions.h5 and trains `a` without
+// interruption: the reference an interrupted run in `b` must end equal to.
+void train_reference_run(const test::TempDir& dir, const std::string& a, const std::string& b) {
+  const std::string ca = write_config(dir, a, 600);
+  fs::create_directories(a);
+  auto r = test::run_command(cli("prepare --config " + ca));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  fs::create_directories(b);
+  fs::copy_file(a + "/motions.h5", b + "/motions.h5");
+  r = test::run_command(cli("vqvae-train --config " + ca));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+}
+
 // Last validation MPJPE logged in metrics.csv (column val_mpjpe_m).
 double last_val_mpjpe(const std::string& metrics) {
   std::ifstream in(metrics);
@@ -123,14 +136,9 @@ TEST(VqvaeCli, PrepareTrainTokenizeDecodeOnSynthetic) {
 TEST(VqvaeCli, SigkillThenResumeEqualsUninterruptedRun) {
   test::TempDir dir("vqkill");
   const std::string a = dir / "a", b = dir / "b";
-  const std::string ca = write_config(dir, a, 600), cb = write_config(dir, b, 600);
-  fs::create_directories(a);
-  auto r = test::run_command(cli("prepare --config " + ca));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  fs::create_directories(b);
-  fs::copy_file(a + "/motions.h5", b + "/motions.h5");
-  r = test::run_command(cli("vqvae-train --config " + ca));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string cb = write_config(dir, b, 600);
+  ASSERT_NO_FATAL_FAILURE(train_reference_run(dir, a, b));
+  test::CommandResult r;
   // Kill -9 as soon as the first checkpoint is complete (LATEST written).
   const std::string script = cli("vqvae-train --config " + cb) + " >/dev/null & pid=$!; "
       "while [ ! -f " + b + "/vqvae/checkpoints/LATEST ] && kill -0 $pid 2>/dev/null; do sleep 0.02; done; "
@@ -151,14 +159,9 @@ TEST(VqvaeCli, SigkillThenResumeEqualsUninterruptedRun) {
 TEST(VqvaeCli, SigtermStopsWithACheckpointAndResumesExactly) {
   test::TempDir dir("vqterm");
   const std::string a = dir / "a", b = dir / "b";
-  const std::string ca = write_config(dir, a, 600), cb = write_config(dir, b, 600);
-  fs::create_directories(a);
-  auto r = test::run_command(cli("prepare --config " + ca));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  fs::create_directories(b);
-  fs::copy_file(a + "/motions.h5", b + "/motions.h5");
-  r = test::run_command(cli("vqvae-train --config " + ca));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string cb = write_config(dir, b, 600);
+  ASSERT_NO_FATAL_FAILURE(train_reference_run(dir, a, b));
+  test::CommandResult r;
   const std::string script = cli("vqvae-train --config " + cb) + " >" + (dir / "term.log") + " & pid=$!; "
       "while ! grep -q 'step,' " + b + "/vqvae/metrics.csv 2>/dev/null || [ $(wc -l < " + b +
       "/vqvae/metrics.csv) -lt 3 ]; do sleep 0.02; done; kill -TERM $pid; wait $pid; echo rc=$?";
