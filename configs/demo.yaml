@@ -94,8 +94,8 @@ generate:
   tasks: [t2m, init, last, key]
   samples_per_task: 1
   render_size: 320
-  temperature: 0.5           # the reference's 0.8 suits LLaMA-13B; the small model follows
-                             # the text better sharper (R-Precision top-3 0.59 vs 0.34)
+  temperature: 0.5           # the reference's 0.8 is LLaMA-13B's; sharper sampling follows the
+                             # text better here (text-only R-Precision top-3 0.43 vs 0.34 at r16)
 
 evaluate:
   evaluator: evaluator       # the folder evaluator-train wrote
