@@ -18,14 +18,18 @@ namespace {
 namespace fs = std::filesystem;
 
 // 40 clips per family: 4 val and 4 test motions per family, 40 each (one pool of 32).
-std::string write_config(const test::TempDir& dir, const std::string& name, const std::string& extra = "") {
+// Unframed clips (framing 0): the text tells the whole motion, so a small evaluator
+// learns retrieval in a few hundred steps.
+std::string write_config(const test::TempDir& dir, const std::string& name, int steps = 200,
+                         int movement_steps = 40, const std::string& extra = "") {
   const std::string path = dir / (name + ".yaml");
   std::ofstream f(path);
   f << "run: {name: t, work_dir: " << (dir / name) << ", seed: 3, threads: 1}\n"
-    << "data: {source: synthetic, synthetic: {clips_per_family: 40, val_fraction: 0.1}}\n"
+    << "data: {source: synthetic, synthetic: {clips_per_family: 40, val_fraction: 0.1, framing: 0}}\n"
     << "evaluator_train:\n  enabled: true\n  word_dim: 16\n  text_hidden: 32\n  movement_hidden: 32\n"
-    << "  movement_latent: 32\n  motion_hidden: 32\n  embedding: 32\n  movement_steps: 40\n  movement_batch: 16\n"
-    << "  steps: 200\n  global_batch: 32\n  micro_batch: 16\n  lr: 0.002\n  movement_lr: 0.002\n  val_every: 100\n"
+    << "  movement_latent: 32\n  motion_hidden: 32\n  embedding: 32\n  movement_steps: " << movement_steps
+    << "\n  movement_batch: 16\n  steps: " << steps
+    << "\n  global_batch: 32\n  micro_batch: 16\n  lr: 0.002\n  movement_lr: 0.002\n  val_every: 100\n"
     << "  log_every: 10\n  checkpoint_every: 60\n" << extra;
   return path;
 }
@@ -54,7 +58,7 @@ test::TempDir* EvaluatorTrain::dir_ = nullptr;
 
 TEST_F(EvaluatorTrain, LearnsToRetrieveAndWritesWhatEvaluateReads) {
   MG_REQUIRE_PYTHON("numpy");
-  const std::string w = work("full"), cfg = write_config(*dir_, "full");
+  const std::string w = work("full"), cfg = write_config(*dir_, "full", 400);
   auto r = test::run_command(cli("evaluator-train " + cfg));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Json report = Json::parse(read_file(w + "/evaluator/report.json"), "report.json");
@@ -90,8 +94,8 @@ TEST_F(EvaluatorTrain, SigtermThenResumeEqualsAnUninterruptedRunAndTwoRanksEqual
   const std::string ca = write_config(*dir_, "ref"), cb = write_config(*dir_, "term");
   // The movement phase's dropout masks are drawn per rank, so W ranks equal one rank in
   // the matching phase (no dropout) only: compare that phase alone.
-  const std::string c1c = write_config(*dir_, "np1", "  movement_steps: 0\n"),
-                    c2c = write_config(*dir_, "np2", "  movement_steps: 0\n  ranks: 2\n");
+  const std::string c1c = write_config(*dir_, "np1", 200, 0),
+                    c2c = write_config(*dir_, "np2", 200, 0, "  ranks: 2\n");
   auto r = test::run_command(cli("evaluator-train " + ca));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = test::run_command(cli("evaluator-train " + cb) + " > " + (*dir_ / "term.log") + " & pid=$!; "
