@@ -13,20 +13,20 @@ namespace fs = std::filesystem;
 FileProbe probe_file(const std::string& path) {
   std::error_code ec;
   fs::file_status link = fs::symlink_status(path, ec);
-  if (ec || link.type() == fs::file_type::not_found) return {FileState::Missing, ""};
+  if (ec || link.type() == fs::file_type::not_found) return {FilePresence::Missing, ""};
   fs::file_status target = fs::status(path, ec);
   if (link.type() == fs::file_type::symlink && (ec || target.type() == fs::file_type::not_found))
-    return {FileState::Unreadable, "dangling symlink"};
-  if (target.type() == fs::file_type::directory) return {FileState::Unreadable, "is a directory"};
-  if (target.type() != fs::file_type::regular) return {FileState::Unreadable, "is not a regular file"};
-  if (::access(path.c_str(), R_OK) != 0) return {FileState::Unreadable, "no read permission"};
-  return {FileState::Regular, ""};
+    return {FilePresence::Unreadable, "dangling symlink"};
+  if (target.type() == fs::file_type::directory) return {FilePresence::Unreadable, "is a directory"};
+  if (target.type() != fs::file_type::regular) return {FilePresence::Unreadable, "is not a regular file"};
+  if (::access(path.c_str(), R_OK) != 0) return {FilePresence::Unreadable, "no read permission"};
+  return {FilePresence::Regular, ""};
 }
 
 void require_readable_file(const std::string& path) {
   FileProbe p = probe_file(path);
-  if (p.state == FileState::Missing) throw bad_input("no such file").file(path);
-  if (p.state == FileState::Unreadable) throw bad_input("cannot be read: " + p.reason).file(path);
+  if (p.state == FilePresence::Missing) throw bad_input("no such file").file(path);
+  if (p.state == FilePresence::Unreadable) throw bad_input("cannot be read: " + p.reason).file(path);
 }
 
 std::vector<std::string> list_ids_with_extension(const std::string& dir, const std::string& ext) {

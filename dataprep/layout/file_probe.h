@@ -9,10 +9,10 @@
 
 namespace mg {
 
-enum class FileState { Missing, Regular, Unreadable };
+enum class FilePresence { Missing, Regular, Unreadable };
 
 struct FileProbe {
-  FileState state = FileState::Missing;
+  FilePresence state = FilePresence::Missing;
   std::string reason;  // for Unreadable: "is a directory", "dangling symlink", ...
 };
 

@@ -42,7 +42,7 @@ std::map<std::string, std::vector<std::string>> read_split_lists(const std::stri
   std::map<std::string, std::string> owner;  // id -> split that lists it
   for (const std::string& name : split_names()) {
     const std::string path = root + "/" + name + ".txt";
-    if (probe_file(path).state == FileState::Missing)
+    if (probe_file(path).state == FilePresence::Missing)
       throw bad_input("missing split list").file(path)
           .hint("a HumanML3D / KIT-ML root holds train.txt, val.txt and test.txt");
     splits[name] = read_id_list(path);

@@ -128,7 +128,7 @@ std::vector<Caption> load_captions(const Layout& L, const std::string& id, bool 
       return *found ? it->second.captions : std::vector<Caption>{};
     }
     const std::string path = L.texts_dir + "/" + key + ".txt";
-    *found = probe_file(path).state != FileState::Missing;
+    *found = probe_file(path).state != FilePresence::Missing;
     return *found ? read_caption_file(path) : std::vector<Caption>{};  // unreadable: fatal
   };
   bool found = false;

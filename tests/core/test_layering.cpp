@@ -65,5 +65,33 @@ TEST(Layering, OnlyTrainerAndAboveIncludeTorch) {
   }
 }
 
+// One definition per type name: two headers that define the same name in namespace mg
+// (an enum FileState here, a struct FileState there) are an ODR violation the linker does
+// not report; a build with -flto -Wodr does (docs/architecture.md#layering). Headers
+// define their namespace-scope types at the start of a line; a forward declaration (no
+// brace, ends with ';') does not count. Types local to a .cpp live in anonymous namespaces.
+TEST(Layering, NoTypeNameIsDefinedInTwoHeaders) {
+  namespace fs = std::filesystem;
+  const std::regex definition(R"re(^(?:enum class|enum|class|struct|union) ([A-Za-z_][A-Za-z0-9_]*)\b(?:[^;]*|.*\{.*)$)re");
+  std::map<std::string, std::string> where;
+  int64_t types = 0;
+  for (const auto& [library, may_use] : allowed()) {
+    for (const auto& entry : fs::recursive_directory_iterator(fs::path(test::source_dir()) / library)) {
+      if (!entry.is_regular_file() || entry.path().extension() != ".h") continue;
+      std::ifstream in(entry.path());
+      std::string line;
+      for (int n = 1; std::getline(in, line); ++n) {
+        std::smatch m;
+        if (!std::regex_match(line, m, definition)) continue;
+        ++types;
+        const std::string here = entry.path().string() + ":" + std::to_string(n);
+        auto [it, fresh] = where.emplace(m[1], here);
+        EXPECT_TRUE(fresh) << "type " << m[1] << " defined at " << it->second << " and at " << here;
+      }
+    }
+  }
+  EXPECT_GT(types, 200);  // the scan saw the headers
+}
+
 }  // namespace
 }  // namespace mg

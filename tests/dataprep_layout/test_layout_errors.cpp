@@ -92,9 +92,9 @@ TEST(FileProbe, TellsMissingFromUnreadable) {
   put(dir / "ok.npy", "x");
   std::filesystem::create_directory(dir / "dir.npy");
   std::filesystem::create_symlink(dir / "nowhere.npy", dir / "dangling.npy");
-  EXPECT_EQ(probe_file(dir / "ok.npy").state, FileState::Regular);
-  EXPECT_EQ(probe_file(dir / "absent.npy").state, FileState::Missing);
-  EXPECT_EQ(probe_file(dir / "dir.npy").state, FileState::Unreadable);
+  EXPECT_EQ(probe_file(dir / "ok.npy").state, FilePresence::Regular);
+  EXPECT_EQ(probe_file(dir / "absent.npy").state, FilePresence::Missing);
+  EXPECT_EQ(probe_file(dir / "dir.npy").state, FilePresence::Unreadable);
   EXPECT_EQ(probe_file(dir / "dangling.npy").reason, "dangling symlink");
   EXPECT_CONTAINS(error_of([&] { require_readable_file(dir / "dir.npy"); }), "dir.npy: cannot be read: is a directory");
   EXPECT_CONTAINS(error_of([&] { list_ids_with_extension(dir.path(), ".npy"); }), "cannot be read");
