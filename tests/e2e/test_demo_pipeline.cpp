@@ -51,8 +51,8 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
   ASSERT_EQ(check.exit_code, 0) << check.output;
   EXPECT_TRUE(std::filesystem::exists(work + "/evaluate/report.md"));
 
-  // The paper's two claims, on the demo's seed (docs/method.md#evaluation): targets of
-  // the demo, each of which an ignored text or an ignored condition would fail.
+  // The paper's two claims on the demo's seed (docs/method.md#evaluation), as far as the
+  // demo meets them: each check fails for a model that ignores its text or its initial pose.
   Json report = Json::parse(read_file(work + "/evaluate/report.json"), "report.json");
   auto metric = [&](const std::string& row, const std::string& name) {
     for (const Json& r : report.at("motion_metrics").as_array())
