@@ -11,27 +11,13 @@
 #include "core/json.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"
+#include "tests/trainer_llama/llama_test_util.h"
 #include "trainer/base_lm/pretrain.h"
 #include "trainer/base_lm/pretrain_corpus.h"
 #include "trainer/llama/llama_model.h"
 
 namespace mg {
 namespace {
-
-LlamaConfig tiny(bool tied) {
-  LlamaConfig c;
-  c.hidden_size = 32;
-  c.num_attention_heads = 4;
-  c.num_key_value_heads = 2;
-  c.head_dim = 8;
-  c.intermediate_size = 48;
-  c.num_hidden_layers = 2;
-  c.vocab_size = 61;
-  c.max_position_embeddings = 64;
-  c.rms_norm_eps = 1e-5;
-  c.tie_word_embeddings = tied;
-  return c;
-}
 
 // The weights of a folder as owned float32 tensors (trainable, unlike a mapped load).
 std::map<std::string, torch::Tensor> owned_weights(const std::string& dir) {
@@ -48,7 +34,7 @@ TEST_P(FullParameterGradients, MatchTheOracle) {
   MG_REQUIRE_PYTHON("torch,numpy");
   const bool tied = GetParam();
   test::TempDir tmp("fpg");
-  const LlamaConfig c = tiny(tied);
+  const LlamaConfig c = test::tiny_config(/*gqa=*/true, tied);
   write_random_llama(tmp / "m", c, 5, DType::F32);
   const std::vector<std::vector<int64_t>> rows = {{1, 5, 9, 13, 2}, {1, 7, 3, 3, 8, 40, 60, 2}};
   Json ids = Json::array();
@@ -150,7 +136,7 @@ TEST(PretrainBase, TheLossFalls) {
   tiny_dataset(&m, &c);
   const PretrainCorpus corpus(m, c, "x", 7);
   const Tokenizer tok(test::fixture("llama/tokenizer.model"));
-  LlamaConfig cfg = tiny(false);
+  LlamaConfig cfg = test::tiny_config(/*gqa=*/true, false);
   cfg.vocab_size = tok.vocab_size();
   LlamaModel model(cfg, random_llama_weights(cfg, 3), torch::kFloat32, "test");
   BaseLmOptions o;
@@ -172,7 +158,7 @@ TEST(PretrainBase, AMappedBaseBecomesTrainableAndTheFileStaysIntact) {
   MG_REQUIRE_FIXTURES();
   test::TempDir tmp("mapped-base");
   const Tokenizer tok(test::fixture("llama/tokenizer.model"));
-  LlamaConfig cfg = tiny(false);
+  LlamaConfig cfg = test::tiny_config(/*gqa=*/true, false);
   cfg.vocab_size = tok.vocab_size();
   write_random_llama(tmp / "m", cfg, 3, DType::F32);
   const std::string file_before = read_file(tmp / "m/model.safetensors");
