@@ -48,12 +48,14 @@ constexpr const char* kRecipe = "finetune";
 
 // metrics.csv columns: step is 1-based; val_loss empty between validations; the time
 // columns differ between a resumed and an uninterrupted run, the others do not.
-// The generation check's columns (FinetuneJob::check) are empty between checks.
-const std::vector<std::string> kMetricColumns = {"step",         "loss",          "val_loss",       "lr",
-                                                 "grad_norm",    "tokens_per_s",  "elapsed_s",      "step_s",
-                                                 "allreduce_s",  "val_reproduced", "val_gap_closed",
-                                                 "val_r_precision_top3"};
+// The generation check's columns (FinetuneJob::check) follow, empty between checks.
 const std::vector<std::string> kCheckColumns = {"val_reproduced", "val_gap_closed", "val_r_precision_top3"};
+const std::vector<std::string> kMetricColumns = [] {
+  std::vector<std::string> c = {"step",         "loss",      "val_loss", "lr",         "grad_norm",
+                                "tokens_per_s", "elapsed_s", "step_s",   "allreduce_s"};
+  c.insert(c.end(), kCheckColumns.begin(), kCheckColumns.end());
+  return c;
+}();
 
 // The settings that decide the result: the stage's text plus the world size (dropout
 // streams are per rank).
