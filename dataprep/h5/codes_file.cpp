@@ -6,13 +6,13 @@
 #include "core/error.h"
 #include "core/strings.h"
 #include "dataprep/h5/h5io.h"
+#include "dataprep/layout/split_lists.h"
 
 namespace mg {
 namespace {
 
-constexpr const char* kFormat = "motiongpt.codes";
-constexpr int64_t kVersion = 1;
-const char* const kSplitNames[] = {"train", "val", "test"};
+constexpr const char* kCodesFormat = "motiongpt.codes";
+constexpr int64_t kCodesVersion = 1;
 
 // The writer's own invariants: a violation is our bug, not the user's input.
 void check_consistent(const CodesFile& c) {
@@ -33,8 +33,8 @@ void check_consistent(const CodesFile& c) {
 }
 
 void write_body(H5File& f, const CodesFile& c) {
-  f.set_attr("/", "format", kFormat);
-  f.set_attr("/", "version", kVersion);
+  f.set_attr("/", "format", kCodesFormat);
+  f.set_attr("/", "version", kCodesVersion);
   f.set_attr("/", "codebook_size", int64_t(c.codebook_size));
   f.set_attr("/", "downsample", int64_t(c.downsample));
   f.set_attr("/", "vqvae_sha256", c.vqvae_sha256);
@@ -47,19 +47,19 @@ void write_body(H5File& f, const CodesFile& c) {
   f.write("/codes", c.codes);
   f.write("/offsets", c.offsets);
   f.create_group("/splits");
-  for (const char* name : kSplitNames)
-    if (!c.splits.count(name)) f.write("/splits/" + std::string(name), std::vector<int32_t>{});
+  for (const std::string& name : split_names())
+    if (!c.splits.count(name)) f.write("/splits/" + name, std::vector<int32_t>{});
   for (const auto& [name, idx] : c.splits) f.write("/splits/" + name, idx);
 }
 
 void read_header(const H5File& f, CodesFile& c) {
   const std::string format = f.attr_string("/", "format");
-  if (format != kFormat)
-    throw f.error("@format", "expected \"" + std::string(kFormat) + "\", got \"" + format + "\"")
+  if (format != kCodesFormat)
+    throw f.error("@format", "expected \"" + std::string(kCodesFormat) + "\", got \"" + format + "\"")
         .hint("this is not a codes.h5 file");
   const int64_t version = f.attr_int("/", "version");
-  if (version != kVersion)
-    throw f.error("@version", "expected " + std::to_string(kVersion) + ", got " + std::to_string(version))
+  if (version != kCodesVersion)
+    throw f.error("@version", "expected " + std::to_string(kCodesVersion) + ", got " + std::to_string(version))
         .hint("re-run `motiongpt tokenize` with this build");
   const int64_t k = f.attr_int("/", "codebook_size"), d = f.attr_int("/", "downsample");
   if (k < 1 || k > 32768) throw f.error("@codebook_size", "must be in [1, 32768], got " + std::to_string(k));
@@ -117,8 +117,8 @@ CodesFile read_codes(const std::string& path) {
         throw f.error("/splits/" + name, "index " + std::to_string(idx[k]) + " outside [0, ids = " +
                                              std::to_string(n) + ")").row(int64_t(k));
   }
-  for (const char* name : kSplitNames)
-    if (!c.splits.count(name)) throw f.error("/splits/" + std::string(name), "missing dataset");
+  for (const std::string& name : split_names())
+    if (!c.splits.count(name)) throw f.error("/splits/" + name, "missing dataset");
   return c;
 }
 

@@ -12,8 +12,8 @@
 namespace mg {
 namespace {
 
-constexpr const char* kFormat = "motiongpt.instructions";
-constexpr int64_t kVersion = 1;
+constexpr const char* kInstructionsFormat = "motiongpt.instructions";
+constexpr int64_t kInstructionsVersion = 1;
 const char* const kTaskNames[] = {"t2m", "init", "last", "key", "inbetween"};
 
 // A broken invariant of a split: the dataset it is in, the row, and what is wrong.
@@ -49,8 +49,8 @@ std::optional<Problem> find_problem(const InstructionSplit& s, const Instruction
 }
 
 void write_body(H5File& h, const InstructionsFile& f) {
-  h.set_attr("/", "format", kFormat);
-  h.set_attr("/", "version", kVersion);
+  h.set_attr("/", "format", kInstructionsFormat);
+  h.set_attr("/", "version", kInstructionsVersion);
   h.set_attr("/", "tokenizer_sha256", f.tokenizer_sha256);
   h.set_attr("/", "codes_sha256", f.codes_sha256);
   h.set_attr("/", "motions_sha256", f.motions_sha256);
@@ -75,12 +75,12 @@ void write_body(H5File& h, const InstructionsFile& f) {
 
 void read_header(const H5File& h, InstructionsFile& f) {
   const std::string format = h.attr_string("/", "format");
-  if (format != kFormat)
-    throw h.error("@format", "expected \"" + std::string(kFormat) + "\", got \"" + format + "\"")
+  if (format != kInstructionsFormat)
+    throw h.error("@format", "expected \"" + std::string(kInstructionsFormat) + "\", got \"" + format + "\"")
         .hint("this is not an instructions.h5 file");
   const int64_t version = h.attr_int("/", "version");
-  if (version != kVersion)
-    throw h.error("@version", "expected " + std::to_string(kVersion) + ", got " + std::to_string(version))
+  if (version != kInstructionsVersion)
+    throw h.error("@version", "expected " + std::to_string(kInstructionsVersion) + ", got " + std::to_string(version))
         .hint("re-run `motiongpt instruct` with this build");
   f.tokenizer_sha256 = h.attr_string("/", "tokenizer_sha256");
   f.codes_sha256 = h.attr_string("/", "codes_sha256");

@@ -9,14 +9,14 @@
 #include "core/json.h"
 #include "core/strings.h"
 #include "dataprep/h5/h5io.h"
+#include "dataprep/layout/split_lists.h"
 
 namespace mg {
 
 namespace {
 
-constexpr const char* kFormat = "motiongpt.motions";
-constexpr int64_t kVersion = 1;
-const char* const kSplitNames[] = {"train", "val", "test"};
+constexpr const char* kMotionsFormat = "motiongpt.motions";
+constexpr int64_t kMotionsVersion = 1;
 
 // The writer's own invariants: a violation is our bug, not the user's input.
 void check_consistent(const MotionsFile& m) {
@@ -48,8 +48,8 @@ std::string inputs_json(const std::map<std::string, std::string>& inputs) {
 }
 
 void write_body(H5File& f, const MotionsFile& m) {
-  f.set_attr("/", "format", kFormat);
-  f.set_attr("/", "version", kVersion);
+  f.set_attr("/", "format", kMotionsFormat);
+  f.set_attr("/", "version", kMotionsVersion);
   f.set_attr("/", "dataset", m.dataset);
   f.set_attr("/", "fps", m.fps);
   f.set_attr("/", "joints", int64_t(m.joints));
@@ -73,19 +73,19 @@ void write_body(H5File& f, const MotionsFile& m) {
   f.write("/captions/start", m.caption_start);
   f.write("/captions/end", m.caption_end);
   f.create_group("/splits");
-  for (const char* name : kSplitNames)
-    if (!m.splits.count(name)) f.write("/splits/" + std::string(name), std::vector<int32_t>{});
+  for (const std::string& name : split_names())
+    if (!m.splits.count(name)) f.write("/splits/" + name, std::vector<int32_t>{});
   for (const auto& [name, idx] : m.splits) f.write("/splits/" + name, idx);
 }
 
 void read_header(const H5File& f, MotionsFile& m) {
   std::string format = f.attr_string("/", "format");
-  if (format != kFormat)
-    throw f.error("@format", "expected \"" + std::string(kFormat) + "\", got \"" + format + "\"")
+  if (format != kMotionsFormat)
+    throw f.error("@format", "expected \"" + std::string(kMotionsFormat) + "\", got \"" + format + "\"")
         .hint("this is not a motions.h5 file");
   int64_t version = f.attr_int("/", "version");
-  if (version != kVersion)
-    throw f.error("@version", "expected " + std::to_string(kVersion) + ", got " + std::to_string(version))
+  if (version != kMotionsVersion)
+    throw f.error("@version", "expected " + std::to_string(kMotionsVersion) + ", got " + std::to_string(version))
         .hint("re-run `motiongpt prepare` with this build");
   m.dataset = f.attr_string("/", "dataset");
   m.fps = f.attr_double("/", "fps");
@@ -160,8 +160,8 @@ MotionsFile read_motions(const std::string& path) {
     m.splits[name] = f.read_1d<int32_t>("/splits/" + name);
     check_indices(f, "/splits/" + name, m.splits[name], n);
   }
-  for (const char* name : kSplitNames)
-    if (!m.splits.count(name)) throw f.error("/splits/" + std::string(name), "missing dataset");
+  for (const std::string& name : split_names())
+    if (!m.splits.count(name)) throw f.error("/splits/" + name, "missing dataset");
   return m;
 }
 

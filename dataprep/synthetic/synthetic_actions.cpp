@@ -6,14 +6,6 @@
 namespace mg::synth {
 namespace {
 
-void random_start(Rng& rng, Pose* p) {
-  p->heading = rng.uniform(-M_PI, M_PI);
-  p->x = rng.uniform(-1, 1);
-  p->z = rng.uniform(-1, 1);
-}
-
-const char* side_word(int side) { return side > 0 ? "left" : "right"; }
-
 // Repetition k of n and the time u in [0, 1] within it, for reps of `span` s after `pad`.
 void rep_at(double t, double pad, double span, int n, int* k, double* u) {
   const double s = (t - pad) / span;

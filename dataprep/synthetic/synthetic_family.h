@@ -45,6 +45,13 @@ std::vector<Pose> frame(Rng& rng, const std::vector<Pose>& action, double share)
 // pose is held when fewer).
 void write_positions(const std::vector<Pose>& poses, RawClip* clip);
 
+// A random heading and ground position: neither appears in captions (prepare
+// canonicalizes them away, docs/motion-representation.md#floor-and-origin, #initial-facing).
+void random_start(Rng& rng, Pose* p);
+
+// The caption word of a side: +1 left, -1 right.
+inline const char* side_word(int side) { return side > 0 ? "left" : "right"; }
+
 // 2 or 3 distinct sentences of `options` (which has at least 3) as whole-clip captions.
 std::vector<Caption> paraphrases(Rng& rng, const std::vector<std::string>& options);
 

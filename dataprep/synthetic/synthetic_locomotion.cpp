@@ -6,20 +6,10 @@
 namespace mg::synth {
 namespace {
 
-// Random start: heading and ground position do not appear in captions (prepare
-// canonicalizes them away, docs/motion-representation.md#floor-and-origin, #initial-facing).
-void random_start(Rng& rng, Pose* p) {
-  p->heading = rng.uniform(-M_PI, M_PI);
-  p->x = rng.uniform(-1, 1);
-  p->z = rng.uniform(-1, 1);
-}
-
 // 0 -> 1 in the first `edge` seconds, 1 -> 0 in the last ones: starting and stopping.
 double envelope(double t, double duration, double edge) {
   return smoothstep(t / edge) * (1 - smoothstep((t - (duration - edge)) / edge));
 }
-
-const char* side_word(int side) { return side > 0 ? "left" : "right"; }
 
 }  // namespace
 

@@ -1,9 +1,15 @@
-// Shared poses of the action families (gait, squat) and caption paraphrases.
+// Shared poses of the action families (random start, gait, squat) and caption paraphrases.
 #include <cmath>
 
 #include "dataprep/synthetic/synthetic_family.h"
 
 namespace mg::synth {
+
+void random_start(Rng& rng, Pose* p) {
+  p->heading = rng.uniform(-M_PI, M_PI);
+  p->x = rng.uniform(-1, 1);
+  p->z = rng.uniform(-1, 1);
+}
 
 std::vector<Caption> paraphrases(Rng& rng, const std::vector<std::string>& options) {
   std::vector<std::string> pool = options;

@@ -14,7 +14,7 @@ namespace mg {
 
 namespace {
 
-std::string output_dir_of(const Config& c) { return c.in_work_dir(c.evaluator_train.output); }
+std::string evaluator_dir(const Config& c) { return c.in_work_dir(c.evaluator_train.output); }
 std::string motions_of(const Config& c) {
   return c.in_work_dir(c.evaluator_train.motions.empty() ? c.data.output : c.evaluator_train.motions);
 }
@@ -42,13 +42,13 @@ int run_evaluator_train(const Config& c, const StageArgs& args) {
     std::vector<std::string> extra;
     if (!args.get("resume").empty()) extra.insert(extra.end(), {"--resume", args.get("resume")});
     return launch_under_mpirun(c, "evaluator-train", c.evaluator_train.ranks, c.evaluator_train.mpirun,
-                               "evaluator_train.mpirun", output_dir_of(c), extra);
+                               "evaluator_train.mpirun", evaluator_dir(c), extra);
   }
   std::unique_ptr<Communicator> comm = make_communicator();
   init_logging(comm->size() > 1 ? comm->rank() : -1, c.run.log_level);
   EvaluatorTrainJob job;
   job.motions_path = motions_of(c);
-  job.output_dir = output_dir_of(c);
+  job.output_dir = evaluator_dir(c);
   job.opts = c.evaluator_train;
   if (!args.get("resume").empty()) job.opts.resume = args.get("resume");
   for (std::string* p : {&job.opts.glove_vectors, &job.opts.glove_words})
@@ -98,7 +98,7 @@ Stage make_evaluator_train_stage() {
     return in;
   };
   s.outputs = [](const Config& c) {
-    return c.evaluator_train.enabled ? std::vector<std::string>{evaluator_files(output_dir_of(c)).weights}
+    return c.evaluator_train.enabled ? std::vector<std::string>{evaluator_files(evaluator_dir(c)).weights}
                                      : std::vector<std::string>{};
   };
   s.run = run_evaluator_train;

@@ -20,7 +20,7 @@ namespace mg {
 namespace {
 
 std::string model_dir_of(const Config& c) { return c.in_work_dir(c.model.dir); }
-std::string output_dir_of(const Config& c) { return c.in_work_dir(c.finetune.output); }
+std::string finetune_dir(const Config& c) { return c.in_work_dir(c.finetune.output); }
 std::string tokenizer_of(const Config& c) {
   return c.model.tokenizer.empty() ? model_dir_of(c) + "/tokenizer.model" : c.in_work_dir(c.model.tokenizer);
 }
@@ -58,7 +58,7 @@ FinetuneJob make_job(const Config& c, const StageArgs& args) {
   job.model_dir = model_dir_of(c);
   job.tokenizer_path = tokenizer_of(c);
   job.instructions_path = c.in_work_dir(c.finetune.instructions);
-  job.output_dir = output_dir_of(c);
+  job.output_dir = finetune_dir(c);
   job.device = c.run.device;
   job.threads = c.run.threads;
   job.seed = c.run.seed;
@@ -72,7 +72,7 @@ int launch_finetune(const Config& c, const StageArgs& args) {
   std::vector<std::string> extra;
   if (!args.get("resume").empty()) extra.insert(extra.end(), {"--resume", args.get("resume")});
   if (args.has("allow-resume-mismatch")) extra.push_back("--allow-resume-mismatch");
-  return launch_under_mpirun(c, "finetune", c.finetune.ranks, c.finetune.mpirun, "finetune.mpirun", output_dir_of(c),
+  return launch_under_mpirun(c, "finetune", c.finetune.ranks, c.finetune.mpirun, "finetune.mpirun", finetune_dir(c),
                              extra);
 }
 
@@ -116,7 +116,7 @@ Stage make_finetune_stage() {
     for (const auto& p : generation_check_inputs(c)) in.push_back(p);
     return in;
   };
-  s.outputs = [](const Config& c) { return std::vector<std::string>{output_dir_of(c) + "/adapter"}; };
+  s.outputs = [](const Config& c) { return std::vector<std::string>{finetune_dir(c) + "/adapter"}; };
   s.run = run_finetune_stage;
   return s;
 }

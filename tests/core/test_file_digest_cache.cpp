@@ -104,7 +104,7 @@ TEST_F(DigestCacheTest, PersistsAcrossRunsAndSurvivesADamagedCacheFile) {
   EXPECT_EQ(cache().sha256(f), digest);
   EXPECT_EQ(cache().files_hashed(), 0);
 
-  for (const std::string damage : {std::string("{\"format\": \"motiongpt.hash-cache\", \"ver"),
+  for (const std::string& damage : {std::string("{\"format\": \"motiongpt.hash-cache\", \"ver"),
                                    std::string("\xff\xfe garbage"), std::string("[]"),
                                    std::string("{\"format\":\"motiongpt.hash-cache\",\"version\":1,"
                                                "\"files\":{\"x\":{\"state\":\"1 2\",\"hashed_at_ns\":1,"

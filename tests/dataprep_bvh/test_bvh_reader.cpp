@@ -16,7 +16,7 @@
 namespace mg {
 namespace {
 
-const int kParents[22] = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19};
+using test::kParents;
 
 double joint(const RawClip& c, int64_t t, int j, int axis) {
   return c.positions[(t * 22 + j) * 3 + axis];

@@ -15,7 +15,7 @@
 namespace mg {
 namespace {
 
-const int kParents[22] = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19};
+using test::kParents;
 
 // (T, 22, 3) positions of a body with fixed bone lengths: forward kinematics of smooth
 // random joint rotations (each joint rotates its children rigidly, as SMPL does) and a

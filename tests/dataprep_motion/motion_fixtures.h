@@ -8,11 +8,21 @@
 #include <vector>
 
 #include "dataprep/motion/features.h"
+#include "dataprep/motion/quaternion.h"
 #include "dataprep/motion/skeleton.h"
 #include "dataprep/npy/npy.h"
 #include "tests/common/test_env.h"
 
 namespace mg::test {
+
+// HumanML3D's sizes: 263 feature columns, 22 joints.
+constexpr int D = 263, J = 22;
+
+// Joint j of frame t of joints (frames, J, 3).
+inline Vec3<float> jt(const std::vector<float>& joints, int64_t t, int j) {
+  const float* p = &joints[size_t((t * J + j) * 3)];
+  return {p[0], p[1], p[2]};
+}
 
 // One released clip: features (R, 263) and new_joints (R, 22, 3), both float32.
 struct ReleasedClip {

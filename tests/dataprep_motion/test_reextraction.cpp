@@ -12,7 +12,7 @@
 namespace mg {
 namespace {
 
-constexpr int D = 263, J = 22;
+using test::D, test::J;
 
 // The 144 r-independent columns (docs/motion-representation.md#checks): dim 3, ric y, rot of joints
 // 4-12 and 15-21, vel y, contacts.

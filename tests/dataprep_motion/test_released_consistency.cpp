@@ -14,13 +14,9 @@
 namespace mg {
 namespace {
 
-constexpr int D = 263, J = 22;
+using test::D, test::J, test::jt;
 const FeatureLayout L = FeatureLayout::for_joints(J);
 
-Vec3<float> jt(const std::vector<float>& joints, int64_t t, int j) {
-  const float* p = &joints[size_t((t * J + j) * 3)];
-  return {p[0], p[1], p[2]};
-}
 Quat<float> q_at(const RecoveredRoot& r, int64_t t) {
   return {r.quat[4 * t], r.quat[4 * t + 1], r.quat[4 * t + 2], r.quat[4 * t + 3]};
 }

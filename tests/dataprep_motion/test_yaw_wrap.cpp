@@ -12,7 +12,7 @@
 namespace mg {
 namespace {
 
-constexpr int D = 263, J = 22;
+using test::D, test::J, test::jt;
 constexpr int64_t kWrapRow = 142;
 
 struct WrapClip {
@@ -32,10 +32,6 @@ WrapClip load_wrap_clip() {
   return c;
 }
 
-Vec3<float> jt(const std::vector<float>& joints, int64_t t, int j) {
-  const float* p = &joints[size_t((t * J + j) * 3)];
-  return {p[0], p[1], p[2]};
-}
 
 // C-09 measure for one row, with q from docs/motion-representation.md#root-integration.
 double velocity_error(const WrapClip& c, int64_t t) {

@@ -16,7 +16,6 @@ namespace mg {
 
 namespace {
 
-constexpr int kPool = 32;
 constexpr uint64_t kVocabStream = 14;
 
 // The words of the train captions seen at least `min_count` times (most frequent first,
@@ -40,9 +39,9 @@ WordVectors learned_vocab(const std::vector<TextMotionPair>& train, int min_coun
 void require_pool(const std::vector<TextMotionPair>& pairs, const std::string& split, const std::string& path) {
   std::set<int64_t> motions;
   for (const auto& p : pairs) motions.insert(p.motion);
-  if (int(motions.size()) < kPool)
+  if (int(motions.size()) < kRetrievalPool)
     throw bad_input("split '" + split + "' has " + std::to_string(motions.size()) + " captioned motions; an " +
-                    "R-Precision pool needs " + std::to_string(kPool)).file(path).field("/splits/" + split)
+                    "R-Precision pool needs " + std::to_string(kRetrievalPool)).file(path).field("/splits/" + split)
         .hint("use a larger dataset or a larger val/test share");
 }
 

@@ -14,6 +14,9 @@ namespace mg {
 
 struct EvaluatorTrainJob;
 
+// R-Precision pool size of the evaluator's own scores (the reference's batch).
+constexpr int kRetrievalPool = 32;
+
 struct EvaluatorData {
   MotionsFile motions;
   std::string motions_sha256;

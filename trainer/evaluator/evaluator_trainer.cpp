@@ -43,7 +43,6 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 constexpr const char* kRecipe = "evaluator-train";
-constexpr int kPool = 32;  // R-Precision pool size (the reference's batch)
 // Streams of the run seed (core/random.h).
 constexpr uint64_t kWindowStream = 11, kMatchStream = 12, kEvalOrderStream = 13;
 
@@ -325,7 +324,7 @@ RetrievalScore Trainer::score(const std::vector<TextMotionPair>& pairs) {
   }
   auto tm = ev.embed_motions(views, o_.max_frames), tt = ev.embed_texts(texts, o_.max_words);
   net_.movement()->train(false);
-  return score_retrieval(tt, tm, kPool, "evaluator_train");
+  return score_retrieval(tt, tm, kRetrievalPool, "evaluator_train");
 }
 
 std::optional<RetrievalScore> Trainer::validate() {
@@ -385,7 +384,7 @@ void Trainer::export_folder(EvaluatorTrainResult& result) {
   Json report = Json::object();
   report["format"] = "motiongpt.evaluator_report";
   report["version"] = 1;
-  report["pool"] = kPool;
+  report["pool"] = kRetrievalPool;
   report["best_step"] = result.best_step;
   report["steps"] = state_.step;
   report["real_motions"] = Json::object();
