@@ -45,9 +45,9 @@ target_compile_definitions(mg_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
 
 # Unity builds: each target's sources compile in batches of 8 as one translation unit,
 # so the libtorch templates every file uses are instantiated and compiled once a batch
-# instead of once a file (the cold build: bench/README.md#build-demo-and-ci-times).
-# -DCMAKE_UNITY_BUILD=OFF gives one unit per file. Names at file scope (anonymous
-# namespaces included) must therefore be unique within a target.
+# instead of once a file (docs/architecture.md#unity-builds). -DCMAKE_UNITY_BUILD=OFF
+# gives one unit per file. Names at file scope (anonymous namespaces included) must
+# therefore be unique within a target.
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
 endif()

@@ -116,9 +116,10 @@ TEST(Runner, ExcludedKeysAreNotPartOfTheFingerprint) {
 TEST(Runner, PipelineStagesIgnoreOnlyResultFreeOptions) {
   test::TempDir dir;
   const Config base = config_in(dir);
-  for (const Stage& s : all_stages()) {
-    if (s.in_pipeline) EXPECT_NO_THROW(stage_fingerprint(s, base)) << s.name;  // every key exists
-  }
+  for (const Stage& s : all_stages())
+    if (s.in_pipeline) {
+      EXPECT_NO_THROW(stage_fingerprint(s, base)) << s.name;  // every key exists
+    }
   struct Case {
     const char* stage;
     std::vector<std::string> same, different;

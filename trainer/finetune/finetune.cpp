@@ -302,8 +302,19 @@ FinetuneResult Trainer::run() {
     if (o_.val_every > 0 && (state_.step % o_.val_every == 0 || at_end)) val = validate();
     std::map<std::string, double> checked;
     if (val) checked["val_loss"] = *val;
-    if (job_.check && o_.eval_every > 0 && (state_.step % o_.eval_every == 0 || at_end) && root)
-      for (const auto& [k, v] : job_.check(in_.llama.model)) checked[k] = v;
+    if (job_.check && o_.eval_every > 0 && (state_.step % o_.eval_every == 0 || at_end)) {
+      // Rank 0 generates; every rank takes its values, so the best-adapter bookkeeping in
+      // state_.last is the same on all ranks.
+      std::vector<double> values(kCheckColumns.size(), std::nan(""));
+      if (root) {
+        const auto found = job_.check(in_.llama.model);
+        for (size_t i = 0; i < kCheckColumns.size(); ++i)
+          if (auto it = found.find(kCheckColumns[i]); it != found.end()) values[i] = it->second;
+      }
+      comm_.broadcast(values.data(), values.size() * sizeof(double), 0);
+      for (size_t i = 0; i < kCheckColumns.size(); ++i)
+        if (!std::isnan(values[i])) checked[kCheckColumns[i]] = values[i];
+    }
     const double step_s = seconds_since(t0);
     state_.last["loss"] = s.loss;
     for (const auto& [k, v] : checked) state_.last[k] = v;

@@ -30,7 +30,8 @@ class LlamaModel;
 
 // Validation by generation: called on rank 0 with the model being trained (eval mode,
 // no grad), returns metrics.csv values by column (val_reproduced, val_gap_closed,
-// val_r_precision_top3). The stage builds it from the evaluation's parts.
+// val_r_precision_top3; those are broadcast to every rank). The stage builds it from the
+// evaluation's parts.
 using GenerationCheck = std::function<std::map<std::string, double>(std::shared_ptr<LlamaModel>)>;
 
 struct FinetuneJob {
