@@ -1,0 +1,92 @@
+// Validation by generation inside `pipeline run` (finetune.eval_every) on 2 ranks: the
+// check's values land in metrics.csv at exactly the check steps, within their ranges, and
+// best_adapter/ holds the adapter of the best check by finetune.best_metric (ties keep the
+// earlier one), as trainer_state.json records it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/json.h"
+#include "tests/common/test_env.h"
+
+namespace mg {
+namespace {
+namespace fs = std::filesystem;
+
+std::vector<std::string> cells_of(const std::string& line) {
+  std::vector<std::string> cells;
+  std::istringstream in(line);
+  for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+// Rows of a metrics.csv by column name; an empty cell is NaN.
+std::vector<std::map<std::string, double>> read_metrics(const std::string& path) {
+  std::istringstream in(read_file(path));
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = cells_of(line);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = cells_of(line);
+    EXPECT_EQ(cells.size(), header.size()) << line;
+    std::map<std::string, double> row;
+    for (size_t i = 0; i < header.size() && i < cells.size(); ++i)
+      row[header[i]] = cells[i].empty() ? std::nan("") : std::stod(cells[i]);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(PipelineFinetuneCheck, ChecksAreLoggedOnTheirStepsAndTheBestAdapterIsKept) {
+  test::TempDir dir("fcheck");
+  const std::string work = dir / "run", cfg = dir / "check.yaml";
+  write_file_atomically(cfg,
+      "run: {name: t, work_dir: " + work + ", seed: 3, threads: 1}\n"
+      "data: {source: synthetic, synthetic: {clips_per_family: 6, framing: 0.75}}\n"
+      "vqvae:\n"
+      "  model: {nb_code: 32, code_dim: 16, width: 16, depth: 1}\n"
+      "  train: {steps: 30, batch: 8, window: 32, warmup_steps: 5, milestones: [20], log_every: 10,"
+      " val_every: 0, checkpoint_every: 100}\n"
+      "instruct: {train_tokenizer: true, tokenizer_vocab_size: 400, tokenizer_code_pieces: true,"
+      " tasks: [t2m, init, last, key]}\n"
+      "base_lm: {create: true, hidden_size: 32, intermediate_size: 64, layers: 1, heads: 2, kv_heads: 1}\n"
+      "model: {dir: base_lm}\n"
+      "lora: {rank: 4, alpha: 8}\n"
+      "finetune: {ranks: 2, steps: 12, global_batch: 4, micro_batch: 2, warmup_steps: 2, val_every: 0,"
+      " log_every: 4, checkpoint_every: 0, eval_every: 4, eval_items: 4, best_metric: val_gap_closed}\n");
+  auto r = test::run_command(test::motiongpt_bin() + " pipeline run " + cfg + " --to finetune 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  const auto rows = read_metrics(work + "/finetune/metrics.csv");
+  ASSERT_EQ(rows.size(), 12u);
+  double best = -INFINITY;
+  int64_t best_step = -1;
+  for (const auto& row : rows) {
+    const int64_t step = int64_t(row.at("step"));
+    const double reproduced = row.at("val_reproduced"), gap = row.at("val_gap_closed");
+    // No evaluator is configured: no R-Precision estimate, on any step.
+    EXPECT_TRUE(std::isnan(row.at("val_r_precision_top3"))) << "step " << step;
+    if (step % 4 != 0) {
+      EXPECT_TRUE(std::isnan(reproduced) && std::isnan(gap)) << "step " << step;
+      continue;
+    }
+    EXPECT_TRUE(reproduced >= 0 && reproduced <= 1) << "step " << step << ": " << reproduced;
+    ASSERT_TRUE(std::isfinite(gap)) << "step " << step;
+    if (gap > best) best = gap, best_step = step;
+  }
+
+  const Json state = Json::parse(read_file(work + "/finetune/checkpoints/step-000012/trainer_state.json"));
+  EXPECT_EQ(int64_t(state.at("last").at("best_step").as_double()), best_step);
+  EXPECT_NEAR(state.at("last").at("best_value").as_double(), best, 1e-6);  // the CSV keeps 9 digits
+  EXPECT_TRUE(fs::exists(work + "/finetune/best_adapter/adapter_model.safetensors"));
+  EXPECT_TRUE(fs::exists(work + "/finetune/best_adapter/adapter_config.json"));
+  EXPECT_NE(r.output.find("finetune: best val_gap_closed"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace mg
