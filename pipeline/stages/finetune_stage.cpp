@@ -7,6 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file_digest_cache.h"
+#include "core/input_hash.h"
 #include "core/log.h"
 #include "pipeline/stages/finetune_check.h"
 #include "pipeline/stages/mpi_launch.h"
@@ -37,7 +38,9 @@ const std::vector<std::string>& finetune_excluded_keys() {
 }
 
 // What a checkpoint must have been trained with to be resumed: the result-deciding
-// model, lora and finetune settings, the seed and the training data's hash.
+// model, lora and finetune settings, the seed, the training data's hash and the base
+// model folder's listing (a re-made base of the same shapes must not resume the adapter
+// of the old one).
 std::string result_fingerprint(const Config& c, const std::string& instructions) {
   std::vector<std::string> excluded = finetune_excluded_keys();
   if (c.finetune.schedule != "cosine") excluded.push_back("finetune.steps");  // a constant schedule may be extended
@@ -45,6 +48,7 @@ std::string result_fingerprint(const Config& c, const std::string& instructions)
   text += "run.seed: " + std::to_string(c.run.seed) + "\n";
   if (std::filesystem::is_regular_file(instructions))
     text += "instructions_sha256: " + cached_sha256_file(instructions) + "\n";
+  text += "base_model: " + hash_input_path(model_dir_of(c)) + "\n";
   return text;
 }
 
