@@ -19,6 +19,23 @@ std::string write_tiny_config(const std::string& dir, const std::string& name, c
   return path;
 }
 
+void write_tiny_lm_config(const std::string& path, const std::string& work, const std::string& tasks,
+                          const std::string& finetune) {
+  write_file_atomically(path,
+      "run: {name: t, work_dir: " + work + ", seed: 3, threads: 1}\n"
+      "data: {source: synthetic, synthetic: {clips_per_family: 6, framing: 0.75}}\n"
+      "vqvae:\n"
+      "  model: {nb_code: 32, code_dim: 16, width: 16, depth: 1}\n"
+      "  train: {steps: 30, batch: 8, window: 32, warmup_steps: 5, milestones: [20], log_every: 10,"
+      " val_every: 0, checkpoint_every: 100}\n"
+      "instruct: {train_tokenizer: true, tokenizer_vocab_size: 400, tokenizer_code_pieces: true,"
+      " tasks: [" + tasks + "]}\n"
+      "base_lm: {create: true, hidden_size: 32, intermediate_size: 64, layers: 1, heads: 2, kv_heads: 1}\n"
+      "model: {dir: base_lm}\n"
+      "lora: {rank: 4, alpha: 8}\n"
+      "finetune: {" + finetune + "}\n");
+}
+
 bool has_dated_log_line(const std::string& text) {
   static const std::regex dated(R"(^\d{4}-\d{2}-\d{2} \d{2}:\d{2}:\d{2}\.\d{3} [TDIWE] )");
   std::istringstream in(text);

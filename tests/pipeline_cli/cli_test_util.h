@@ -16,6 +16,13 @@ CommandResult motiongpt_in(const std::string& dir, const std::string& args, cons
 std::string write_tiny_config(const std::string& dir, const std::string& name, const std::string& run = "",
                               const std::string& sections = "");
 
+// Writes `path`: work_dir `work`, the whole pipeline up to finetune at the smallest sizes
+// (framed synthetic clips, a 32-code VQ-VAE, a trained BPE tokenizer, a one-layer base
+// made by base-lm, LoRA r 4); `tasks` is instruct.tasks ("t2m, init"), `finetune` the
+// finetune section's flow mapping ("steps: 6, ranks: 1, ...").
+void write_tiny_lm_config(const std::string& path, const std::string& work, const std::string& tasks,
+                          const std::string& finetune);
+
 // True when `text` has a line starting with a log timestamp "YYYY-MM-DD HH:MM:SS.mmm".
 bool has_dated_log_line(const std::string& text);
 

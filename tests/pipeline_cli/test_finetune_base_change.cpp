@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "tests/common/test_env.h"
+#include "tests/pipeline_cli/cli_test_util.h"
 
 namespace mg {
 namespace {
@@ -13,19 +14,9 @@ namespace {
 TEST(PipelineFinetuneBase, ARemadeBaseRefusesTheOldCheckpoint) {
   test::TempDir dir("fbase");
   const std::string work = dir / "run", cfg = dir / "base.yaml";
-  write_file_atomically(cfg,
-      "run: {name: t, work_dir: " + work + ", seed: 3, threads: 1}\n"
-      "data: {source: synthetic, synthetic: {clips_per_family: 6}}\n"
-      "vqvae:\n"
-      "  model: {nb_code: 32, code_dim: 16, width: 16, depth: 1}\n"
-      "  train: {steps: 20, batch: 8, window: 32, warmup_steps: 5, milestones: [15], log_every: 10,"
-      " val_every: 0, checkpoint_every: 100}\n"
-      "instruct: {train_tokenizer: true, tokenizer_vocab_size: 400, tokenizer_code_pieces: true, tasks: [t2m]}\n"
-      "base_lm: {create: true, hidden_size: 32, intermediate_size: 64, layers: 1, heads: 2, kv_heads: 1}\n"
-      "model: {dir: base_lm}\n"
-      "lora: {rank: 4, alpha: 8}\n"
-      "finetune: {ranks: 1, steps: 6, global_batch: 4, micro_batch: 4, warmup_steps: 1, val_every: 0,"
-      " log_every: 3, checkpoint_every: 0}\n");
+  test::write_tiny_lm_config(cfg, work, "t2m",
+                             "ranks: 1, steps: 6, global_batch: 4, micro_batch: 4, warmup_steps: 1, val_every: 0,"
+                             " log_every: 3, checkpoint_every: 0");
   const std::string run = test::motiongpt_bin() + " pipeline run " + cfg + " --to finetune";
   const std::string adapter = work + "/finetune/adapter/adapter_model.safetensors";
   auto r = test::run_command(run + " 2>&1");

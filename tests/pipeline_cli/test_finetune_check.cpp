@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/json.h"
 #include "tests/common/test_env.h"
+#include "tests/pipeline_cli/cli_test_util.h"
 
 namespace mg {
 namespace {
@@ -45,20 +46,10 @@ std::vector<std::map<std::string, double>> read_metrics(const std::string& path)
 TEST(PipelineFinetuneCheck, ChecksAreLoggedOnTheirStepsAndTheBestAdapterIsKept) {
   test::TempDir dir("fcheck");
   const std::string work = dir / "run", cfg = dir / "check.yaml";
-  write_file_atomically(cfg,
-      "run: {name: t, work_dir: " + work + ", seed: 3, threads: 1}\n"
-      "data: {source: synthetic, synthetic: {clips_per_family: 6, framing: 0.75}}\n"
-      "vqvae:\n"
-      "  model: {nb_code: 32, code_dim: 16, width: 16, depth: 1}\n"
-      "  train: {steps: 30, batch: 8, window: 32, warmup_steps: 5, milestones: [20], log_every: 10,"
-      " val_every: 0, checkpoint_every: 100}\n"
-      "instruct: {train_tokenizer: true, tokenizer_vocab_size: 400, tokenizer_code_pieces: true,"
-      " tasks: [t2m, init, last, key]}\n"
-      "base_lm: {create: true, hidden_size: 32, intermediate_size: 64, layers: 1, heads: 2, kv_heads: 1}\n"
-      "model: {dir: base_lm}\n"
-      "lora: {rank: 4, alpha: 8}\n"
-      "finetune: {ranks: 2, steps: 12, global_batch: 4, micro_batch: 2, warmup_steps: 2, val_every: 0,"
-      " log_every: 4, checkpoint_every: 0, eval_every: 4, eval_items: 4, best_metric: val_gap_closed}\n");
+  test::write_tiny_lm_config(cfg, work, "t2m, init, last, key",
+                             "ranks: 2, steps: 12, global_batch: 4, micro_batch: 2, warmup_steps: 2, val_every: 0,"
+                             " log_every: 4, checkpoint_every: 0, eval_every: 4, eval_items: 4,"
+                             " best_metric: val_gap_closed");
   auto r = test::run_command(test::motiongpt_bin() + " pipeline run " + cfg + " --to finetune 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
