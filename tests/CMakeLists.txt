@@ -4,7 +4,8 @@
 # cases with CTest (a high COST starts a long case first, beside the short ones).
 # Tests find the shared fixtures through MOTIONGPT_FIXTURES and the built CLI through
 # MOTIONGPT_BIN; tests/common/ holds helpers (fixture lookup, temp dirs, python oracles).
-add_library(mg_test_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_env.cpp)
+add_library(mg_test_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_env.cpp
+                                   ${CMAKE_CURRENT_SOURCE_DIR}/common/metrics_csv.cpp)
 target_include_directories(mg_test_common PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(mg_test_common PUBLIC GTest::gtest mg_core)
 target_compile_definitions(mg_test_common PRIVATE

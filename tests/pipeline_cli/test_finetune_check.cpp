@@ -6,42 +6,16 @@
 
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/json.h"
+#include "tests/common/metrics_csv.h"
 #include "tests/common/test_env.h"
 #include "tests/pipeline_cli/cli_test_util.h"
 
 namespace mg {
 namespace {
 namespace fs = std::filesystem;
-
-std::vector<std::string> cells_of(const std::string& line) {
-  std::vector<std::string> cells;
-  std::istringstream in(line);
-  for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-// Rows of a metrics.csv by column name; an empty cell is NaN.
-std::vector<std::map<std::string, double>> read_metrics(const std::string& path) {
-  std::istringstream in(read_file(path));
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = cells_of(line);
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = cells_of(line);
-    EXPECT_EQ(cells.size(), header.size()) << line;
-    std::map<std::string, double> row;
-    for (size_t i = 0; i < header.size() && i < cells.size(); ++i)
-      row[header[i]] = cells[i].empty() ? std::nan("") : std::stod(cells[i]);
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 TEST(PipelineFinetuneCheck, ChecksAreLoggedOnTheirStepsAndTheBestAdapterIsKept) {
   test::TempDir dir("fcheck");
@@ -53,7 +27,7 @@ TEST(PipelineFinetuneCheck, ChecksAreLoggedOnTheirStepsAndTheBestAdapterIsKept) 
   auto r = test::run_command(test::motiongpt_bin() + " pipeline run " + cfg + " --to finetune 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
-  const auto rows = read_metrics(work + "/finetune/metrics.csv");
+  const auto rows = test::read_metrics_csv(work + "/finetune/metrics.csv");
   ASSERT_EQ(rows.size(), 12u);
   double best = -INFINITY;
   int64_t best_step = -1;

@@ -13,6 +13,7 @@
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/motion/recovery.h"
 #include "dataprep/npy/npy.h"
+#include "tests/common/metrics_csv.h"
 #include "tests/common/test_env.h"
 
 namespace mg {
@@ -49,18 +50,11 @@ void train_reference_run(const test::TempDir& dir, const std::string& a, const s
   ASSERT_EQ(r.exit_code, 0) << r.output;
 }
 
-// Last validation MPJPE logged in metrics.csv (column val_mpjpe_m).
+// The last validation MPJPE in a vqvae metrics.csv (-1 when none was logged).
 double last_val_mpjpe(const std::string& metrics) {
-  std::ifstream in(metrics);
-  std::string line, header;
-  std::getline(in, header);
   double v = -1;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cols;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
-    if (cols.size() > 9 && !cols[9].empty()) v = std::stod(cols[9]);
-  }
+  for (const auto& row : test::read_metrics_csv(metrics))
+    if (std::isfinite(row.at("val_mpjpe_m"))) v = row.at("val_mpjpe_m");
   return v;
 }
 
