@@ -12,11 +12,11 @@ struct SyntheticOptions {
   // and (drawn apart) that end blending into one: the text then does not tell the first
   // and last poses, so pose conditions carry information (0 = actions only).
   double framing = 0.75;
-  // Copies of every action clip, each with its own framing draw and the same captions
-  // (ids "<family>_<index>" then "<family>_<index>_f<k>"): with more than one, a caption
-  // no longer tells a training sequence's first and last poses, so a model that
-  // memorises captions cannot reproduce them and must read the condition. Copies share
-  // the clip's split.
+  // Copies of every train clip with the same captions and other framing draws (ids
+  // "<family>_<index>" then "<family>_<index>_f<k>"); val and test clips have none. Copy
+  // k's lead-in is draw (k+1)/2 and its tail draw k/2, so each copy has a twin that
+  // differs in one end only: teacher-forced, nothing but the condition then tells that
+  // end, and a model that memorises training sequences has to read it.
   int framings = 1;
 };
 

@@ -29,7 +29,8 @@
 namespace mg {
 
 struct SyntheticDataset {
-  std::vector<RawClip> clips;  // ids "<family>_<index:04d>", e.g. "walk_0003"
+  std::vector<RawClip> clips;  // ids "<family>_<index:04d>", e.g. "walk_0003"; copies of
+                               // train clips (framings > 1) "walk_0003_f1", ...
   // "train" / "val" / "test" -> clip ids. Per family, a seeded shuffle puts
   // round(n * val_fraction) clips in val, as many in test, the rest in train.
   std::map<std::string, std::vector<std::string>> splits;
@@ -45,9 +46,10 @@ SyntheticDataset generate_synthetic_dataset(const SyntheticOptions& opts);
 std::vector<RawClip> generate_synthetic(const SyntheticOptions& opts);
 
 // For streaming or parallel generation (e.g. a 29k-clip run without holding every clip):
-// the number of clips (families x clips_per_family), clip k of the generation order
-// (family k / clips_per_family, index k % clips_per_family; each clip depends only on the
-// options and k), and the split assignment alone (no motion generated). Same validation
+// the number of clips (families x clips_per_family, plus framings - 1 copies of each
+// train clip), clip k of the generation order (family by family, index by index, an
+// index's copies one after the other; each clip depends only on the options and k), and
+// the split assignment alone (no motion generated). Same validation
 // errors as generate_synthetic_dataset; k out of range -> mg::Error (Internal).
 int64_t synthetic_clip_count(const SyntheticOptions& opts);
 RawClip synthetic_clip(const SyntheticOptions& opts, int64_t k);

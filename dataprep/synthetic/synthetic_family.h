@@ -33,13 +33,14 @@ void render(double duration, SynthClip* clip, PoseAt&& pose_at) {
   for (int64_t k = 0; k < T; ++k) pose_at(static_cast<double>(k) / kFps, &clip->action[static_cast<size_t>(k)]);
 }
 
-// The poses of a clip: `action` framed by an uncaptioned lead-in and tail drawn from
-// `rng`. With probability `share` each, the clip starts in a random idle pose (hands on
+// The poses of a clip: `action` framed by an uncaptioned lead-in drawn from `lead` and a
+// tail drawn from `tail` (two streams, so that copies of a clip can share one and differ
+// in the other). With probability `share` each, the clip starts in a random idle pose (hands on
 // hips, arms crossed, a slight crouch, ...) that blends into the action, and ends by
 // blending into another. Captions never mention them, so the text says nothing about the
 // first and last poses and a pose condition adds measurable information
 // (docs/method.md#the-demo-dataset). Returns `action` itself when share is 0.
-std::vector<Pose> frame(Rng& rng, const std::vector<Pose>& action, double share);
+std::vector<Pose> frame(Rng& lead, Rng& tail, const std::vector<Pose>& action, double share);
 
 // Forward kinematics of every pose into the clip (at least kMinFrames frames: the last
 // pose is held when fewer).

@@ -126,15 +126,15 @@ Pose idle_pose(Rng& rng) {
   return p;
 }
 
-std::vector<Pose> frame(Rng& rng, const std::vector<Pose>& action, double share) {
+std::vector<Pose> frame(Rng& lead, Rng& tail, const std::vector<Pose>& action, double share) {
   std::vector<Pose> poses;
-  if (rng.uniform(0, 1) < share)
-    poses = transition(action.front(), idle_pose(rng), std::lround(rng.uniform(0.4, kMaxLead) * kFps), true);
+  if (lead.uniform(0, 1) < share)
+    poses = transition(action.front(), idle_pose(lead), std::lround(lead.uniform(0.4, kMaxLead) * kFps), true);
   poses.insert(poses.end(), action.begin(), action.end());
-  if (rng.uniform(0, 1) < share) {
-    const std::vector<Pose> tail =
-        transition(action.back(), idle_pose(rng), std::lround(rng.uniform(0.4, kMaxTail) * kFps), false);
-    poses.insert(poses.end(), tail.begin(), tail.end());
+  if (tail.uniform(0, 1) < share) {
+    const std::vector<Pose> end =
+        transition(action.back(), idle_pose(tail), std::lround(tail.uniform(0.4, kMaxTail) * kFps), false);
+    poses.insert(poses.end(), end.begin(), end.end());
   }
   return poses;
 }

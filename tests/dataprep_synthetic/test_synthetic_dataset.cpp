@@ -148,35 +148,51 @@ TEST(Synthetic, SplitsAreDisjointCompleteAndPerFamily) {
   EXPECT_NE(synthetic_splits(o).at("val"), splits.at("val"));
 }
 
-// Copies of an action share its captions and split but not its framing; copy 0 is the
-// clip of a dataset without copies.
-TEST(Synthetic, FramingCopiesShareActionCaptionsAndSplit) {
-  SyntheticOptions one = options(6);
+// Train clips get copies with their captions and split; val and test clips none. Copy 0
+// is the clip of a dataset without copies; copy 1 differs from it in the lead-in alone,
+// copy 2 from copy 1 in the tail alone.
+TEST(Synthetic, FramingCopiesOfTrainClipsDifferInOneEnd) {
+  SyntheticOptions one = options(10);
   one.framing = 1.0;
   SyntheticOptions three = one;
   three.framings = 3;
-  ASSERT_EQ(synthetic_clip_count(three), 3 * synthetic_clip_count(one));
+  const auto plain_splits = synthetic_splits(one);
+  const size_t n_train = plain_splits.at("train").size();
+  ASSERT_GT(n_train, 0u);
+  ASSERT_EQ(synthetic_clip_count(three), synthetic_clip_count(one) + 2 * int64_t(n_train));
   const auto splits = synthetic_splits(three);
-  std::map<std::string, std::string> split_of;
+  EXPECT_EQ(splits.at("val"), plain_splits.at("val"));
+  EXPECT_EQ(splits.at("test"), plain_splits.at("test"));
+  EXPECT_EQ(splits.at("train").size(), 3 * n_train);
+  std::map<std::string, RawClip> by_id;
+  for (RawClip& c : generate_synthetic(three)) by_id.emplace(c.id, std::move(c));
+  ASSERT_EQ(by_id.size(), size_t(synthetic_clip_count(three)));
   for (const auto& [name, ids] : splits)
-    for (const std::string& id : ids) split_of[id] = name;
-  ASSERT_EQ(split_of.size(), size_t(synthetic_clip_count(three)));
-  for (int64_t k = 0; k < synthetic_clip_count(one); ++k) {
-    const RawClip plain = synthetic_clip(one, k);
-    const RawClip c0 = synthetic_clip(three, 3 * k);
-    EXPECT_EQ(c0.id, plain.id);
+    for (const std::string& id : ids) EXPECT_EQ(by_id.count(id), 1u) << name << " " << id;
+  auto first = [](const RawClip& c) {
+    return std::vector<double>(c.positions.begin(), c.positions.begin() + c.joints * 3);
+  };
+  auto last = [](const RawClip& c) {
+    return std::vector<double>(c.positions.end() - c.joints * 3, c.positions.end());
+  };
+  std::set<std::string> train(plain_splits.at("train").begin(), plain_splits.at("train").end());
+  for (const RawClip& plain : generate_synthetic(one)) {
+    const RawClip& c0 = by_id.at(plain.id);
     EXPECT_EQ(c0.positions, plain.positions) << plain.id;
-    std::set<std::vector<double>> first_frames = {
-        std::vector<double>(c0.positions.begin(), c0.positions.begin() + c0.joints * 3)};
-    for (int copy = 1; copy < 3; ++copy) {
-      const RawClip c = synthetic_clip(three, 3 * k + copy);
-      EXPECT_EQ(c.id, plain.id + "_f" + std::to_string(copy));
-      ASSERT_EQ(c.captions.size(), plain.captions.size());
-      for (size_t i = 0; i < c.captions.size(); ++i) EXPECT_EQ(c.captions[i].text, plain.captions[i].text);
-      EXPECT_EQ(split_of.at(c.id), split_of.at(plain.id)) << c.id;
-      first_frames.insert(std::vector<double>(c.positions.begin(), c.positions.begin() + c.joints * 3));
+    if (!train.count(plain.id)) {
+      EXPECT_EQ(by_id.count(plain.id + "_f1"), 0u) << plain.id;
+      continue;
     }
-    EXPECT_EQ(first_frames.size(), 3u) << plain.id << ": copies with the same first pose";
+    const RawClip& c1 = by_id.at(plain.id + "_f1");
+    const RawClip& c2 = by_id.at(plain.id + "_f2");
+    for (const RawClip* c : {&c1, &c2}) {
+      ASSERT_EQ(c->captions.size(), plain.captions.size());
+      for (size_t i = 0; i < c->captions.size(); ++i) EXPECT_EQ(c->captions[i].text, plain.captions[i].text);
+    }
+    EXPECT_NE(first(c1), first(c0)) << plain.id;
+    EXPECT_EQ(last(c1), last(c0)) << plain.id;
+    EXPECT_EQ(first(c2), first(c1)) << plain.id;
+    EXPECT_NE(last(c2), last(c1)) << plain.id;
   }
 }
 
