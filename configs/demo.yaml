@@ -57,6 +57,8 @@ instruct:
   tokenizer_vocab_size: 1024
   tokenizer_code_pieces: true  # one piece per code: copying a condition is copying a token
   tasks: [t2m, init, last, key]
+  reversed_tasks: [last]     # last answers run from the last code back: the small model then
+                             # copies the condition first, as for init (docs/method.md#answer-order)
   captions: one_per_task
 
 base_lm:
@@ -83,6 +85,7 @@ finetune:
   global_batch: 16
   micro_batch: 8
   warmup_steps: 60
+  answer_noise: 0.5          # T2M-GPT's pkeep 0.5: text-only top-3 R-Precision 0.70 against 0.54
   schedule: cosine
   min_lr: 3.0e-4
   val_every: 200

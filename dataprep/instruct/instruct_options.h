@@ -28,6 +28,11 @@ struct InstructOptions {
   // Tasks in the file: t2m, init, last, key (the paper's four) and inbetween (ours,
   // initial + last codes, off unless listed).
   std::vector<std::string> tasks = {"t2m", "init", "last", "key"};
+  // Tasks whose answers list the codes from the last to the first (ours, none in the
+  // reference; docs/method.md#answer-order): the model then starts a `last` answer with
+  // its condition, as it starts an `init` one. generate and evaluate turn such answers
+  // back into time order, so the same setting must reach every stage (it is one config).
+  std::vector<std::string> reversed_tasks;
   // Groups written. test is for evaluation prompts only (the reference never trains on
   // it); codes.h5 must hold every listed split, and none may come out empty.
   std::vector<std::string> splits = {"train", "val"};

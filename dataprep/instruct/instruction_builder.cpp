@@ -30,24 +30,38 @@ void append_split(InstructionSplit& out, const InstructionSplit& part) {
 
 }  // namespace
 
-std::vector<TaskKind> parse_task_list(const std::vector<std::string>& names) {
+namespace {
+
+std::vector<TaskKind> parse_tasks(const std::vector<std::string>& names, const std::string& field) {
   std::vector<TaskKind> tasks;
   for (const auto& n : names) {
     TaskKind t = parse_task(n);
     if (std::find(tasks.begin(), tasks.end(), t) != tasks.end())
-      throw bad_input("task '" + n + "' is listed twice").field("instruct.tasks");
+      throw bad_input("task '" + n + "' is listed twice").field(field);
     tasks.push_back(t);
   }
-  if (tasks.empty()) throw bad_input("no tasks listed").field("instruct.tasks");
   std::sort(tasks.begin(), tasks.end());
   return tasks;
+}
+
+}  // namespace
+
+std::vector<TaskKind> parse_task_list(const std::vector<std::string>& names) {
+  std::vector<TaskKind> tasks = parse_tasks(names, "instruct.tasks");
+  if (tasks.empty()) throw bad_input("no tasks listed").field("instruct.tasks");
+  return tasks;
+}
+
+std::vector<TaskKind> parse_reversed_tasks(const std::vector<std::string>& names) {
+  return parse_tasks(names, "instruct.reversed_tasks");
 }
 
 InstructionBuilder::InstructionBuilder(const CodesFile& codes, const MotionCaptions& captions,
                                        const CaptionPairing& pairing, const Tokenizer& tokenizer,
                                        const InstructOptions& options, uint64_t seed)
     : codes_(codes), captions_(captions), pairing_(pairing), tokenizer_(tokenizer),
-      options_(options), tasks_(parse_task_list(options.tasks)), seed_(seed) {}
+      options_(options), tasks_(parse_task_list(options.tasks)),
+      reversed_(parse_reversed_tasks(options.reversed_tasks)), seed_(seed) {}
 
 std::vector<ExamplePlan> InstructionBuilder::plan(const std::string& split, SplitStats& stats) const {
   auto it = codes_.splits.find(split);
@@ -81,7 +95,8 @@ RenderedExample InstructionBuilder::render(const ExamplePlan& p) const {
   SplitMix64 rng(seed_, {uint64_t(Draw::Condition), uint64_t(p.sequence),
                          uint64_t(p.slice.caption), uint64_t(p.task)});
   std::vector<int16_t> condition = choose_condition(p.task, c, length, options_, rng);
-  return render_example(p.task, captions_.text[size_t(p.slice.caption)], condition, c, length);
+  const bool reversed = std::find(reversed_.begin(), reversed_.end(), p.task) != reversed_.end();
+  return render_example(p.task, captions_.text[size_t(p.slice.caption)], condition, c, length, reversed);
 }
 
 void InstructionBuilder::build_range(const std::vector<ExamplePlan>& plans, size_t begin,

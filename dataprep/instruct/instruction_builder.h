@@ -37,6 +37,8 @@ struct PreviewExample {
 // Validated task list of the options (TaskKind order, no duplicates); mg::Error naming
 // instruct.tasks otherwise.
 std::vector<TaskKind> parse_task_list(const std::vector<std::string>& names);
+// The same for instruct.reversed_tasks, which may be empty.
+std::vector<TaskKind> parse_reversed_tasks(const std::vector<std::string>& names);
 
 class InstructionBuilder {
  public:
@@ -65,6 +67,7 @@ class InstructionBuilder {
   const Tokenizer& tokenizer_;
   const InstructOptions& options_;
   std::vector<TaskKind> tasks_;
+  std::vector<TaskKind> reversed_;
   uint64_t seed_;
 };
 

@@ -32,12 +32,14 @@ std::string task_input(TaskKind task, const std::string& caption,
 // selects the template without the "### Input:" block (generation without --input).
 std::string render_prompt(const std::string& instruction, const std::string& input);
 
-// Prompt and answer of one example; the training text is prompt + answer.
+// Prompt and answer of one example; the training text is prompt + answer. The answer
+// lists codes[0..count) in time order, or from the last to the first when `reversed`
+// (instruct.reversed_tasks, docs/method.md#answer-order).
 struct RenderedExample {
   std::string prompt, answer;
 };
 RenderedExample render_example(TaskKind task, const std::string& caption,
                                const std::vector<int16_t>& condition,
-                               const int16_t* codes, size_t count);
+                               const int16_t* codes, size_t count, bool reversed = false);
 
 }  // namespace mg

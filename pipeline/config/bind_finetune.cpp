@@ -15,6 +15,7 @@ void bind(Binder& b, FinetuneOptions& o) {
   b.field("max_seq_len", o.max_seq_len).min(2);
   b.field("group_by_length", o.group_by_length);
   b.field("loss_on", o.loss_on).one_of({"response", "all"});
+  b.field("answer_noise", o.answer_noise).min(0.0).max(0.9);
   b.field("lr", o.lr).greater_than(0.0);
   b.field("min_lr", o.min_lr).min(0.0);
   b.field("schedule", o.schedule).one_of({"constant", "cosine"});

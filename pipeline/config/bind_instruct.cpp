@@ -12,6 +12,7 @@ void bind(Binder& b, InstructOptions& o) {
   b.field("tokenizer_vocab_size", o.tokenizer_vocab_size).min(260).max(1 << 20);
   b.field("tokenizer_code_pieces", o.tokenizer_code_pieces);
   b.field("tasks", o.tasks);
+  b.field("reversed_tasks", o.reversed_tasks);
   b.field("splits", o.splits);
   b.field("captions", o.captions).one_of({"one", "one_per_task", "all"});
   b.field("spans", o.spans).one_of({"honour", "ignore"});
@@ -27,6 +28,11 @@ void bind(Binder& b, InstructOptions& o) {
     parse_task_list(o.tasks);
   } catch (Error& e) {
     throw e.field(b.path_of("tasks"));
+  }
+  try {
+    parse_reversed_tasks(o.reversed_tasks);
+  } catch (Error& e) {
+    throw e.field(b.path_of("reversed_tasks"));
   }
   for (const std::string& s : o.splits)
     if (s != "train" && s != "val" && s != "test")

@@ -129,7 +129,8 @@ bool is_subsequence(const std::vector<int16_t>& sub, const std::vector<int16_t>&
 
 }  // namespace
 
-void check_round_trip(const InstructData& d, const InstructionsFile& f, const Tokenizer& tok) {
+void check_round_trip(const InstructData& d, const InstructionsFile& f, const Tokenizer& tok,
+                      const std::vector<TaskKind>& reversed) {
   int64_t checked = 0;
   for (const auto& [name, s] : f.splits) {
     for (int64_t i = 0; i < s.examples(); ++i) {
@@ -142,12 +143,15 @@ void check_round_trip(const InstructData& d, const InstructionsFile& f, const To
       const size_t r = text.find("### Response:");
       ASSERT_NE(r, std::string::npos);
       const std::vector<int16_t> source = expected_codes(d, s.motion[i], s.caption[i]);
-      ASSERT_EQ(parse_codes(text.substr(r + 13)), source) << name << " example " << i;
+      const TaskKind task = TaskKind(s.task[i]);
+      std::vector<int16_t> answer = parse_codes(text.substr(r + 13));
+      if (std::find(reversed.begin(), reversed.end(), task) != reversed.end())
+        std::reverse(answer.begin(), answer.end());
+      ASSERT_EQ(answer, source) << name << " example " << i;
       const std::string& caption = d.motions.caption_text[s.caption[i]];
       ASSERT_NE(text.find("### Input:\n" + caption), std::string::npos);
       std::smatch m;
       const bool has_cond = std::regex_search(text, m, std::regex("<Motion Token>([0-9,]*)</Motion Token>"));
-      const TaskKind task = TaskKind(s.task[i]);
       ASSERT_EQ(has_cond, task != TaskKind::T2M);
       if (!has_cond) { ++checked; continue; }
       const std::vector<int16_t> cond = parse_codes(m[1]);

@@ -31,9 +31,9 @@ InstructPaths write_instruct_data(const InstructData& data, const std::string& d
 // Decodes every example of `file` with `tokenizer` and checks BOS/EOS framing, that the
 // prompt ends in "### Response:", the caption, the condition of each task, and that the
 // parsed answer equals the source codes of its caption's span (docs/method.md#caption-pairing,
-// computed here).
+// computed here), last to first for the tasks in `reversed`.
 void check_round_trip(const InstructData& data, const InstructionsFile& file,
-                      const Tokenizer& tokenizer);
+                      const Tokenizer& tokenizer, const std::vector<TaskKind>& reversed = {});
 
 // The reference options plus honoured spans that the small data can exercise.
 InstructOptions test_options();

@@ -3,6 +3,7 @@
 // seed other conditions, the stats add up, and h5py sees the documented layout.
 
 #include "core/atomic_file.h"
+#include "core/error.h"
 #include "core/json.h"
 #include "dataprep/h5/instructions_file.h"
 #include "dataprep/tokenizer/tokenizer.h"
@@ -37,6 +38,27 @@ TEST(InstructDataset, RoundTripEveryExampleAllTasksAllCaptions) {
   EXPECT_EQ(f.bos_id, 1);
   EXPECT_EQ(f.eos_id, 2);
   EXPECT_EQ(f.vocab_size, 32000);
+}
+
+// instruct.reversed_tasks: those tasks' answers list the codes last to first; their
+// conditions, and every other task, are as in time order.
+TEST(InstructDataset, ReversedTasksAnswerLastToFirst) {
+  MG_REQUIRE_FIXTURES();
+  test::TempDir dir;
+  test::InstructData d = test::make_instruct_data(40);
+  InstructPaths p = test::write_instruct_data(d, dir.path());
+  InstructOptions o = test::test_options();
+  o.tasks = {"t2m", "init", "last", "key", "inbetween"};
+  o.reversed_tasks = {"last", "inbetween"};
+  run_instruct(o, p, 1234, 2, "config: test");
+  test::check_round_trip(d, read_instructions(p.output), Tokenizer(p.tokenizer), {TaskKind::Last, TaskKind::Inbetween});
+  o.reversed_tasks = {"last", "last"};
+  try {
+    run_instruct(o, p, 1234, 2, "");
+    FAIL() << "a task listed twice";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("instruct.reversed_tasks"), std::string::npos) << e.what();
+  }
 }
 
 TEST(InstructDataset, ReferenceModeOneCaptionFourTasks) {

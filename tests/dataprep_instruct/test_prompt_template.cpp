@@ -54,6 +54,15 @@ TEST(PromptTemplate, LastToken) {
                 "### Response:315,91,406,0,511,7");
 }
 
+// A reversed task (instruct.reversed_tasks): the same prompt, the answer last to first.
+TEST(PromptTemplate, ReversedAnswer) {
+  const RenderedExample forward = render_example(TaskKind::Last, "a person walks forward.", {7}, kCodes.data(), kCodes.size());
+  const RenderedExample reversed =
+      render_example(TaskKind::Last, "a person walks forward.", {7}, kCodes.data(), kCodes.size(), true);
+  EXPECT_EQ(reversed.prompt, forward.prompt);
+  EXPECT_EQ(reversed.answer, "7,511,0,406,91,315");
+}
+
 TEST(PromptTemplate, KeyTokens) {
   EXPECT_EQ(text_of(TaskKind::Key, {315, 91, 406}),
             kHead +

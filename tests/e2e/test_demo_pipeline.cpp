@@ -2,7 +2,7 @@
 // its own ecosystem's tools (h5py, numpy, Pillow), the renders are valid images, a
 // second run skips every stage, and the report shows what the demo must: the trained
 // evaluator ranks real motions well, text is followed (R-Precision against real motions,
-// FID against random codes) and the initial pose is honoured.
+// FID against random codes) and the initial and last poses are honoured.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -52,7 +52,8 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
   EXPECT_TRUE(std::filesystem::exists(work + "/evaluate/report.md"));
 
   // The paper's two claims on the demo's seed (docs/method.md#evaluation), as far as the
-  // demo meets them: each check fails for a model that ignores its text or its initial pose.
+  // demo meets them: each check fails for a model that ignores its text or its initial or
+  // last pose.
   Json report = Json::parse(read_file(work + "/evaluate/report.json"), "report.json");
   auto metric = [&](const std::string& row, const std::string& name) {
     for (const Json& r : report.at("motion_metrics").as_array())
@@ -74,9 +75,9 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
                                   "), FID " + std::to_string(text_fid) + " (random " + std::to_string(random_fid) + ")");
   EXPECT_GE(text_top3, 0.5 * real_top3);
   EXPECT_LE(text_fid, random_fid / 3);
-  // Conditions: every task is measured and every answer parses. The initial pose is
-  // honoured (reproduced, most of the gap to the VQ floor closed, Recon below text-only);
-  // the last- and key-pose margins are recorded, not asserted: the demo's small model
+  // Conditions: every task is measured and every answer parses. The initial and the last
+  // pose are honoured (reproduced, most of the gap to the VQ floor closed, Recon below
+  // text-only); the key-pose margins are recorded, not asserted: the demo's small model
   // does not yet learn them (README, "What the demo shows").
   std::set<std::string> tasks;
   for (const Json& t : report.at("pose_consistency").as_array()) {
@@ -91,7 +92,7 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
     EXPECT_TRUE(std::isfinite(cond) && std::isfinite(text) && std::isfinite(reproduced)) << task;
     EXPECT_EQ(t.at("parse_failures").as_int(), 0) << task;
     EXPECT_EQ(t.at("parse_failures_text_only").as_int(), 0) << task;
-    if (task == "init") {
+    if (task == "init" || task == "last") {
       EXPECT_LT(cond, text);
       EXPECT_GE(reproduced, 0.9);
       EXPECT_GE(gap, 0.5);

@@ -2,8 +2,11 @@
 // modes, truncation; and the summed loss against a full-logits cross-entropy computed
 // independently from model.forward().
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <torch/torch.h>
 
+#include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"
 #include "tests/trainer_finetune/tiny_run.h"
 #include "trainer/finetune/micro_batch.h"
@@ -49,6 +52,66 @@ TEST(MicroBatch, AllTokensMaskAndTruncation) {
   EXPECT_EQ(row(mb.tokens, 1), (std::vector<int64_t>{1, 10, 11, 20, 21}));
   EXPECT_EQ(row(mb.targets, 1), (std::vector<int64_t>{10, 11, 20, 21, -1}));
   EXPECT_EQ(mb.loss_tokens, 7);
+}
+
+// finetune.answer_noise: only the answers' code tokens change in the input, to code
+// tokens, never the prompt, a separator or EOS; the targets are the clean batch's; the
+// same seed gives the same noise, and the share changed is what was asked for.
+TEST(MicroBatch, AnswerNoiseTouchesOnlyAnswerCodeInputs) {
+  // 40 copies of [1 10 11 | 20 30 21 30 22 2]: prompt_len 3, codes 20-22, 30 a separator.
+  InstructionSplit s;
+  std::vector<int64_t> all;
+  for (int i = 0; i < 40; ++i) {
+    s.tokens.insert(s.tokens.end(), {1, 10, 11, 20, 30, 21, 30, 22, 2});
+    s.offsets.push_back(9 * i);
+    s.prompt_len.push_back(3);
+    all.push_back(i);
+  }
+  s.offsets.push_back(9 * 40);
+  s.task.assign(40, 2);
+  s.motion.assign(40, 0);
+  s.caption.assign(40, 0);
+  const MicroBatch clean = make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU);
+  const AnswerNoise noise{0.5, {20, 21, 22}, 7};
+  const MicroBatch noisy = make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &noise);
+  EXPECT_TRUE(torch::equal(noisy.targets, clean.targets));
+  EXPECT_TRUE(torch::equal(noisy.tokens, make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &noise).tokens));
+  int changed = 0;
+  for (int64_t b = 0; b < 40; ++b) {
+    const std::vector<int64_t> a = row(noisy.tokens, b), c = row(clean.tokens, b);
+    for (int64_t t = 0; t < 9; ++t) {
+      if (t < 3 || c[t] == 30 || t == 8) {
+        EXPECT_EQ(a[t], c[t]) << "row " << b << " position " << t;
+      } else {
+        EXPECT_TRUE(a[t] >= 20 && a[t] <= 22) << a[t];
+        changed += a[t] != c[t];
+      }
+    }
+  }
+  // 120 code inputs, each redrawn with probability 0.5 and then different 2 times in 3.
+  EXPECT_GT(changed, 120 / 5);
+  EXPECT_LT(changed, 120 / 2);
+  // A row's noise depends on its example, not on its batch: what ranks and micro-batches
+  // split, they draw alike.
+  const MicroBatch half = make_micro_batch(s, {39, 7}, 512, LossOn::Response, torch::kCPU, &noise);
+  EXPECT_EQ(row(half.tokens, 0), row(noisy.tokens, 39));
+  EXPECT_EQ(row(half.tokens, 1), row(noisy.tokens, 7));
+  const AnswerNoise other{0.5, {20, 21, 22}, 8};
+  EXPECT_FALSE(torch::equal(noisy.tokens, make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &other).tokens));
+  const AnswerNoise off{0.0, {20, 21, 22}, 7};
+  EXPECT_TRUE(torch::equal(clean.tokens, make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &off).tokens));
+}
+
+// The code tokens of LLaMA's tokenizer are its ten digit pieces.
+TEST(MicroBatch, CodeTokensOfTheLlamaTokenizerAreItsDigits) {
+  MG_REQUIRE_FIXTURES();
+  const std::vector<int64_t> ids = code_token_ids(test::fixture("llama/tokenizer.model"));
+  ASSERT_EQ(ids.size(), 10u);
+  const Tokenizer tokenizer(test::fixture("llama/tokenizer.model"));
+  std::string digits;
+  for (int64_t id : ids) digits += tokenizer.piece(int(id));
+  std::sort(digits.begin(), digits.end());
+  EXPECT_EQ(digits, "0123456789");
 }
 
 TEST(SummedTokenLoss, EqualsCrossEntropyOfTheFullLogits) {

@@ -6,11 +6,14 @@
 
 #include <filesystem>
 
+#include "core/atomic_file.h"
+#include "core/json.h"
 #include "dataprep/bvh/bvh_reader.h"
 #include "dataprep/npy/npy.h"
 #include "tests/common/test_env.h"
 #include "tests/trainer_generate/generate_test_util.h"
 #include "trainer/generate/sample_writer.h"
+#include "trainer/vqvae/decode.h"
 
 namespace mg {
 namespace {
@@ -93,6 +96,37 @@ TEST(GenerateFiles, EverySampleOpensAndAgrees) {
   // Nothing half-written is left beside the samples.
   for (const auto& e : fs::recursive_directory_iterator(job.output_dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+// instruct.reversed_tasks: the model's answer (the same text, the prompt being the same)
+// lists codes last to first; the result's codes, the decoded motion and sample.json are in
+// time order, and sample.json says which order the answer had.
+TEST(GenerateFiles, ReversedTaskAnswersAreTurnedIntoTimeOrder) {
+  MG_REQUIRE_FIXTURES();
+  test::TempDir tmp("gen-rev");
+  test::TinyWorld w = test::make_tiny_world(tmp.path(), test::train_small_bpe(tmp.path()), 16, 5);
+  GenerateJob job = test::tiny_job(w);
+  job.opts.max_new_tokens = 40;
+  job.opts.max_codes = 6;
+  const std::vector<PromptSpec> prompts = {{"last", "a person walks forward.", TaskKind::Last, {17}},
+                                           {"init", "someone jumps.", TaskKind::Init, {17}}};
+  const auto forward = run_generate(job, prompts, false);
+  job.reversed_tasks = {TaskKind::Last};
+  job.output_dir = tmp / "reversed";
+  const auto reversed = run_generate(job, prompts);
+  ASSERT_EQ(reversed.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) EXPECT_EQ(reversed[i].answer, forward[i].answer);
+  ASSERT_FALSE(forward[0].codes.empty());
+  EXPECT_EQ(reversed[0].codes, std::vector<int64_t>(forward[0].codes.rbegin(), forward[0].codes.rend()));
+  EXPECT_EQ(reversed[1].codes, forward[1].codes);
+  EXPECT_EQ(reversed[0].features, MotionGenerator(job).decoder().decode(reversed[0].codes).features);
+  const Json last = Json::parse(read_file(reversed[0].dir + "/sample.json"));
+  EXPECT_EQ(last.at("answer_order").as_string(), "reversed");
+  EXPECT_EQ(last.at("answer").as_string(), forward[0].answer);
+  std::vector<int64_t> written;
+  for (const Json& c : last.at("codes").as_array()) written.push_back(c.as_int());
+  EXPECT_EQ(written, reversed[0].codes);
+  EXPECT_EQ(Json::parse(read_file(reversed[1].dir + "/sample.json")).at("answer_order").as_string(), "time");
 }
 
 TEST(GenerateFiles, SameSeedSameSamplesOtherSeedOthers) {

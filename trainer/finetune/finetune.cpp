@@ -11,6 +11,7 @@
 #include "checkpoints/store/checkpoint_store.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/random.h"
 #include "trainer/distributed/run_agreed.h"
 #include "trainer/finetune/finetune_setup.h"
 #include "trainer/finetune/micro_batch.h"
@@ -45,6 +46,8 @@ struct StepOutcome {
 };
 
 constexpr const char* kRecipe = "finetune";
+// Keys the answer-noise stream apart from every other stream of the run seed.
+constexpr uint64_t kAnswerNoiseStream = 0x616e73776e6f6973;  // "answnois"
 
 // metrics.csv columns: step is 1-based; val_loss empty between validations; the time
 // columns differ between a resumed and an uninterrupted run, the others do not.
@@ -103,6 +106,7 @@ class Trainer {
   LrSchedule schedule_;
   torch::Device device_;
   LossOn loss_on_;
+  AnswerNoise noise_;
   CheckpointStore store_;
   std::vector<float> sync_;    // (n + kExtras) gradient sync buffer, allocated once
   std::string fingerprint_;
@@ -136,6 +140,7 @@ Trainer::Trainer(const FinetuneJob& job, Communicator& comm, FinetuneInputs& in)
       adam_(lora_, {o_.beta1, o_.beta2, o_.eps, o_.weight_decay}),
       schedule_(schedule_of(o_)),
       device_(in.llama.model->device()), loss_on_(o_.loss_on == "all" ? LossOn::All : LossOn::Response),
+      noise_{o_.answer_noise, o_.answer_noise > 0 ? code_token_ids(job.tokenizer_path) : std::vector<int64_t>{}, 0},
       store_(checkpoints_dir(job.output_dir), o_.keep_last),
       sync_(grads_.size() + kExtras), fingerprint_(run_fingerprint(job, comm.size())) {
   state_.recipe = kRecipe;
@@ -169,8 +174,10 @@ StepOutcome Trainer::train_step(int64_t step) {
   model_.train(true);
   double loss_sum = 0;
   int64_t loss_tokens = 0, real_tokens = 0;
+  noise_.seed = seed_for(uint64_t(job_.seed), {kAnswerNoiseStream, uint64_t(step)});
   for (const auto& examples : sampler_.rank_micro_batches(step)) {
-    MicroBatch mb = make_micro_batch(train_, examples, o_.max_seq_len, loss_on_, device_);
+    MicroBatch mb = make_micro_batch(train_, examples, o_.max_seq_len, loss_on_, device_,
+                                     noise_.share > 0 ? &noise_ : nullptr);
     real_tokens += mb.real_tokens;
     if (mb.loss_tokens == 0) continue;
     torch::Tensor loss = summed_token_loss(model_, mb);
@@ -284,8 +291,8 @@ FinetuneResult Trainer::run() {
     metrics = std::make_unique<MetricsCsv>(job_.output_dir + "/metrics.csv", kMetricColumns,
                                            resumed_ ? state_.step : -1);
     spdlog::info("finetune: {} ranks x {} micro-batches of {} = global batch {}; {} LoRA parameters; "
-                 "loss on {}", comm_.size(), sampler_.accumulation_steps(), o_.micro_batch,
-                 o_.global_batch, grads_.size(), o_.loss_on);
+                 "loss on {}; answer noise {}", comm_.size(), sampler_.accumulation_steps(), o_.micro_batch,
+                 o_.global_batch, grads_.size(), o_.loss_on, o_.answer_noise);
   }
   FinetuneResult result;
   const auto start = Clock::now();

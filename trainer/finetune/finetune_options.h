@@ -29,6 +29,11 @@ struct FinetuneOptions {
   int max_seq_len = 512;           // longer sequences are truncated (reference block_size)
   bool group_by_length = false;    // sort each step's examples by length: less padding
   std::string loss_on = "response";  // response (paper Eq. 4: answer + EOS) | all (reference code)
+  // Share of the answer's code tokens that the model's input shows as a random code token
+  // (T2M-GPT's 1 - pkeep; the targets stay true, docs/method.md#answer-noise): a
+  // teacher-forced prefix is then not always right, so the text and the pose condition
+  // weigh more. 0 = off (the reference).
+  double answer_noise = 0.0;
 
   // Optimizer and schedule.
   double lr = 3e-3;

@@ -29,10 +29,24 @@ struct MicroBatch {
   int64_t real_tokens = 0;   // sum of lengths (throughput counts these)
 };
 
+// finetune.answer_noise: each input token of an answer (EOS excluded) that is a code
+// token becomes, with probability `share`, a code token drawn uniformly; the targets keep
+// the true tokens. Example i's draws come from SplitMix64(seed, {i}), so a step's noise is
+// a function of (seed, the step's examples) and a resumed run replays it.
+struct AnswerNoise {
+  double share = 0;
+  std::vector<int64_t> code_tokens;  // sorted ids of the pieces made only of digits
+  uint64_t seed = 0;
+};
+// The digit-only pieces of the tokenizer at `path` (LLaMA's "0".."9"; the demo's one
+// piece per code), for AnswerNoise::code_tokens.
+std::vector<int64_t> code_token_ids(const std::string& tokenizer_path);
+
 // Builds the micro-batch of `examples` (indices into `split`), each truncated to
-// max_len tokens, on `device`.
+// max_len tokens, on `device`, with `noise` on the answers' input tokens when given.
 MicroBatch make_micro_batch(const InstructionSplit& split, const std::vector<int64_t>& examples,
-                            int64_t max_len, LossOn loss_on, const torch::Device& device);
+                            int64_t max_len, LossOn loss_on, const torch::Device& device,
+                            const AnswerNoise* noise = nullptr);
 
 // Sum (not mean) of the cross-entropy over the loss tokens, float32 scalar: the caller
 // divides by the global token count after the gradient sync. The LM head runs only on

@@ -36,6 +36,9 @@ struct GenerateJob {
   std::string skeleton = "humanml3d";
   double fps = 20;
   GenerateOptions opts;
+  // Tasks whose answers list codes from the last to the first (instruct.reversed_tasks):
+  // their codes are turned back into time order before anything else sees them.
+  std::vector<TaskKind> reversed_tasks;
   uint64_t seed = 1234;
   std::string device = "cpu";
   std::string output_dir;
@@ -44,7 +47,8 @@ struct GenerateJob {
 struct SampleResult {
   PromptSpec prompt;
   std::string answer;               // decoded answer text
-  std::vector<int64_t> codes;       // parsed codes (lenient fallback when strict failed)
+  std::vector<int64_t> codes;       // parsed codes in time order (lenient fallback when
+                                    // strict failed)
   bool strict_ok = false;
   bool ended = false;               // EOS produced
   std::string error;                // strict parse failure reason
