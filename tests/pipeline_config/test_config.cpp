@@ -57,6 +57,21 @@ TEST(Config, OutOfRangeAndChoice) {
   EXPECT_NE(e.find("winograd"), std::string::npos) << e;
 }
 
+// The answer order and answer noise keys: an unknown or repeated task and a share out of
+// range are refused naming the key.
+TEST(Config, ReversedTasksAndAnswerNoiseNameTheirKeys) {
+  std::string e = error_of("instruct:\n  reversed_tasks: [last, final]\n");
+  EXPECT_NE(e.find("instruct.reversed_tasks"), std::string::npos) << e;
+  EXPECT_NE(e.find("final"), std::string::npos) << e;
+  e = error_of("instruct:\n  reversed_tasks: [last, last]\n");
+  EXPECT_NE(e.find("instruct.reversed_tasks"), std::string::npos) << e;
+  EXPECT_NE(e.find("listed twice"), std::string::npos) << e;
+  e = error_of("finetune:\n  answer_noise: 0.95\n");
+  EXPECT_NE(e.find("finetune.answer_noise"), std::string::npos) << e;
+  e = error_of("finetune:\n  answer_noise: -0.1\n");
+  EXPECT_NE(e.find("finetune.answer_noise"), std::string::npos) << e;
+}
+
 TEST(Config, InvalidYamlNamesLine) {
   std::string e = error_of("run:\n  name: [unclosed\n");
   EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;

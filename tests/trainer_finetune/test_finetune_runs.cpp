@@ -221,6 +221,10 @@ TEST_F(FinetuneRuns, BadInputIsRefusedOnEveryRankBeforeCompute) {
   CommandResult r = run(2, config("bad_tok", "  steps: 2\n"), {"--set", "finetune.instructions=" + other_data});
   expect_refused(this, r, "bad_tok", "different tokenizer than the base model");
 
+  // Answer noise needs the code tokens of a real SentencePiece model; the tiny setup's is not one.
+  r = run(2, config("bad_noise", "  steps: 2\n  answer_noise: 0.3\n"));
+  expect_refused(this, r, "bad_noise", "tokenizer.model: not a SentencePiece model");
+
   r = run(2, config("bad_batch", "  steps: 2\n"), {"--set", "finetune.global_batch=6"});
   expect_refused(this, r, "bad_batch", "is not a multiple of micro_batch x ranks = 2 x 2");
 

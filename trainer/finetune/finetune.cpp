@@ -140,7 +140,7 @@ Trainer::Trainer(const FinetuneJob& job, Communicator& comm, FinetuneInputs& in)
       adam_(lora_, {o_.beta1, o_.beta2, o_.eps, o_.weight_decay}),
       schedule_(schedule_of(o_)),
       device_(in.llama.model->device()), loss_on_(o_.loss_on == "all" ? LossOn::All : LossOn::Response),
-      noise_{o_.answer_noise, o_.answer_noise > 0 ? code_token_ids(job.tokenizer_path) : std::vector<int64_t>{}, 0},
+      noise_{o_.answer_noise, in.code_tokens, 0},
       store_(checkpoints_dir(job.output_dir), o_.keep_last),
       sync_(grads_.size() + kExtras), fingerprint_(run_fingerprint(job, comm.size())) {
   state_.recipe = kRecipe;

@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "core/file_digest_cache.h"
 #include "core/sha256.h"
+#include "trainer/finetune/micro_batch.h"
 #include "trainer/training/step_sampler.h"
 #include "trainer/llama/llama_model.h"
 
@@ -63,6 +64,7 @@ FinetuneInputs load_finetune_inputs(const FinetuneJob& job, int world_size) {
   require_file(job.instructions_path, "finetune.instructions", "run `motiongpt instruct` first");
   const LlamaConfig config = read_llama_config(job.model_dir);
   check_tokenizer(job, read_instructions_header(job.instructions_path), config);
+  if (o.answer_noise > 0) in.code_tokens = code_token_ids(job.tokenizer_path);
   in.data = read_instructions(job.instructions_path);
   check_token_ids(nonempty_split(in.data, o.train_split, job.instructions_path, "finetune.train_split"),
                   config.vocab_size, job.instructions_path, o.train_split);

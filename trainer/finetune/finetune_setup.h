@@ -2,7 +2,9 @@
 // Setup of the fine-tuning recipe: every check that can fail on user input runs here,
 // on every rank, before any compute (cheap ones first: batch arithmetic, files present,
 // tokenizer identity, splits non-empty; then the model load).
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "dataprep/h5/instructions_file.h"
 #include "trainer/distributed/communicator.h"
@@ -14,6 +16,7 @@ namespace mg {
 struct FinetuneInputs {
   InstructionsFile data;   // train (and val) splits
   LoadedLlama llama;       // base model with fresh (or init_adapter) LoRA
+  std::vector<int64_t> code_tokens;  // the tokenizer's code tokens when answer_noise > 0
   int accumulation = 1;    // micro-batches per rank per optimizer step
 };
 

@@ -115,8 +115,9 @@ std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec
                         : "no EOS within max_new_tokens" + (parsed.strict_ok ? "" : " (" + parsed.error + ")");
       r.codes = parsed.codes;
       if (int64_t(r.codes.size()) > job.opts.max_codes) r.codes.resize(size_t(job.opts.max_codes));
-      if (std::find(job.reversed_tasks.begin(), job.reversed_tasks.end(), r.prompt.task) != job.reversed_tasks.end())
-        std::reverse(r.codes.begin(), r.codes.end());
+      r.answer_reversed = std::find(job.reversed_tasks.begin(), job.reversed_tasks.end(), r.prompt.task) !=
+                          job.reversed_tasks.end();
+      if (r.answer_reversed) std::reverse(r.codes.begin(), r.codes.end());
       if (!r.codes.empty()) {
         DecodedMotion m = impl_->decoder.decode(r.codes);
         r.features = std::move(m.features);

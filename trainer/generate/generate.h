@@ -50,6 +50,7 @@ struct SampleResult {
   std::vector<int64_t> codes;       // parsed codes in time order (lenient fallback when
                                     // strict failed)
   bool strict_ok = false;
+  bool answer_reversed = false;     // the answer listed the codes last to first
   bool ended = false;               // EOS produced
   std::string error;                // strict parse failure reason
   std::vector<float> features;      // (4L, D) de-normalized; empty when no codes

@@ -77,9 +77,7 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
   j["condition_frames"] = hl;
   j["answer"] = r.answer;
   // "reversed": the answer lists the codes last to first and `codes` is it turned around.
-  const bool reversed =
-      std::find(job.reversed_tasks.begin(), job.reversed_tasks.end(), r.prompt.task) != job.reversed_tasks.end();
-  j["answer_order"] = reversed ? "reversed" : "time";
+  j["answer_order"] = r.answer_reversed ? "reversed" : "time";
   j["parsed"] = r.strict_ok;
   j["error"] = r.error;
   j["frames"] = frames;
