@@ -14,6 +14,7 @@ void bind(Binder& b, EvaluateOptions& o) {
   b.field("mm_texts", o.mm_texts).min(int64_t(0));
   b.field("mm_generations", o.mm_generations).min(int64_t(2));
   b.field("mm_pairs", o.mm_pairs).min(int64_t(1));
+  b.field("report_samples", o.report_samples).min(int64_t(0));
 }
 
 }  // namespace mg::config

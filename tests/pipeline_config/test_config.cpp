@@ -84,6 +84,8 @@ TEST(Config, SetOverrides) {
   EXPECT_EQ(c.run.seed, 9);
   EXPECT_EQ(c.data.synthetic.seed, 11);
   EXPECT_EQ(c.data.source, "kit");
+  EXPECT_EQ(parse_config("run:\n  seed: 3\n", "t", {"evaluate.report_samples=64"}).evaluate.report_samples, 64);
+  EXPECT_NE(error_of("run:\n  seed: 3\n", {"evaluate.report_samples=-1"}).find("evaluate.report_samples"), std::string::npos);
   const std::string base = "run:\n  name: x\n";
   EXPECT_NE(error_of(base, {"run.sed=1"}).find("did you mean 'run.seed'"), std::string::npos);
   EXPECT_NE(error_of(base, {"noequals"}).find("--set"), std::string::npos);
