@@ -101,6 +101,7 @@ generate:
                              # text better here (text-only R-Precision top-3 0.43 vs 0.34 at r16)
 
 evaluate:
+  ranks: 2                   # the ranks share the prompts; the report is the one of 1 rank
   evaluator: evaluator       # the folder evaluator-train wrote
   repeats: 5
   max_items: 64              # of the 100 test motions, for time

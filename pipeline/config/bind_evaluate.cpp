@@ -15,6 +15,8 @@ void bind(Binder& b, EvaluateOptions& o) {
   b.field("mm_generations", o.mm_generations).min(int64_t(2));
   b.field("mm_pairs", o.mm_pairs).min(int64_t(1));
   b.field("report_samples", o.report_samples).min(int64_t(0));
+  b.field("ranks", o.ranks).min(1).max(4096);
+  b.field("mpirun", o.mpirun);
 }
 
 }  // namespace mg::config

@@ -1,13 +1,46 @@
+// `motiongpt evaluate`: the paper's metrics over generated motions (trainer/evaluate/).
+// Every rank of an MPI job answers its share of the prompts; with evaluate.ranks > 1 and
+// no MPI launcher it re-executes itself under mpirun, like finetune.
 #include <iostream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/log.h"
 #include "pipeline/stages/generate_setup.h"
+#include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
+#include "trainer/distributed/communicator.h"
 #include "trainer/evaluate/evaluate.h"
 #include "trainer/evaluate/report.h"
+#include "trainer/runtime/compute_threads.h"
 
 namespace mg {
+
+namespace {
+
+int run_evaluate_stage(const Config& c, const StageArgs&) {
+  const std::string output_dir = c.in_work_dir(c.evaluate.output);
+  if (!launched_by_mpi() && c.evaluate.ranks > 1)
+    return launch_under_mpirun(c, "evaluate", c.evaluate.ranks, c.evaluate.mpirun, "evaluate.mpirun", output_dir, {});
+  std::unique_ptr<Communicator> comm = make_communicator();
+  if (comm->size() > 1) {
+    init_logging(comm->rank(), c.run.log_level);
+    set_compute_threads(threads_per_process(c.run.threads, comm->local_size()));
+  }
+  EvaluateJob job;
+  job.generate = make_generate_job(c);
+  job.motions_path = c.in_work_dir(c.data.output);
+  job.codes_path = c.in_work_dir(c.tokenize.output);
+  job.opts = c.evaluate;
+  job.opts.evaluator = c.in_work_dir(c.evaluate.evaluator);
+  job.instruct = c.instruct;
+  job.output_dir = output_dir;
+  EvaluateReport r = run_evaluate(job, *comm);
+  if (comm->is_root()) std::cout << report_markdown(r, "MotionGPT evaluation (" + c.run.name + ")");
+  return kExitOk;
+}
+
+}  // namespace
 
 Stage make_evaluate_stage() {
   Stage s;
@@ -15,10 +48,14 @@ Stage make_evaluate_stage() {
   s.summary = "pose consistency (Recon/Vel) and, with evaluator weights, FID / R-Precision / MM-Dist / Diversity";
   s.usage =
       "Generates for the evaluate.split motions (each conditioned task and the text-only\n"
-      "prompt of the same caption) and writes <work_dir>/<evaluate.output>/report.{md,json}.";
+      "prompt of the same caption) and writes <work_dir>/<evaluate.output>/report.{md,json}.\n"
+      "Run it as `mpirun -np N motiongpt evaluate --config FILE`, or set evaluate.ranks: the\n"
+      "ranks share the prompts and the report is the one of a single rank.";
   s.in_pipeline = true;
   s.sections = {"model", "generate", "vqvae", "instruct", "evaluate"};
-  s.excluded_keys = {"vqvae.dir", "vqvae.train"};  // they act through the weights, an input
+  // The weights act through the files (inputs); the ranks and the launcher never change
+  // the report.
+  s.excluded_keys = {"vqvae.dir", "vqvae.train", "evaluate.ranks", "evaluate.mpirun"};
   s.inputs = [](const Config& c) {
     auto in = generate_inputs(c);
     if (!c.evaluate.evaluator.empty()) in.push_back(c.in_work_dir(c.evaluate.evaluator));
@@ -27,19 +64,7 @@ Stage make_evaluate_stage() {
   s.outputs = [](const Config& c) {
     return std::vector<std::string>{c.in_work_dir(c.evaluate.output) + "/report.json"};
   };
-  s.run = [](const Config& c, const StageArgs&) {
-    EvaluateJob job;
-    job.generate = make_generate_job(c);
-    job.motions_path = c.in_work_dir(c.data.output);
-    job.codes_path = c.in_work_dir(c.tokenize.output);
-    job.opts = c.evaluate;
-    job.opts.evaluator = c.in_work_dir(c.evaluate.evaluator);
-    job.instruct = c.instruct;
-    job.output_dir = c.in_work_dir(c.evaluate.output);
-    EvaluateReport r = run_evaluate(job);
-    std::cout << report_markdown(r, "MotionGPT evaluation (" + c.run.name + ")");
-    return 0;
-  };
+  s.run = run_evaluate_stage;
   return s;
 }
 

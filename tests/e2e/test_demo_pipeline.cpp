@@ -2,7 +2,8 @@
 // its own ecosystem's tools (h5py, numpy, Pillow), the renders are valid images, a
 // second run skips every stage, and the report shows what the demo must: the trained
 // evaluator ranks real motions well, text is followed (R-Precision against real motions,
-// FID against random codes) and the initial and last poses are honoured.
+// FID against random codes) and the initial and last poses are honoured; evaluate on 2
+// ranks reports what 1 rank does.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -105,6 +106,24 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
   ASSERT_EQ(second.exit_code, 0) << second.output;
   EXPECT_NE(second.output.find("everything is up to date"), std::string::npos) << second.output;
   EXPECT_EQ(second.output.find(": running"), std::string::npos) << second.output;
+
+  // evaluate on 2 ranks (self-launched under mpirun) gives the report of 1 rank: the same
+  // answers (every sample, reproduction rate and R-Precision exactly), the scores to float
+  // rounding (the ranks' decoders and evaluators run on fewer threads).
+  const std::string evaluate = test::motiongpt_bin() + " evaluate " + test::source_dir() + "/configs/demo.yaml" +
+                               " --set run.work_dir=" + work +
+                               " --set evaluate.repeats=2 --set evaluate.mm_texts=4 --set evaluate.mm_generations=10"
+                               " --set evaluate.report_samples=64";
+  auto one = test::run_command(evaluate + " --set evaluate.output=evaluate_1rank");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  auto two = test::run_command(evaluate + " --set evaluate.output=evaluate_2ranks --set evaluate.ranks=2");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  auto samples = test::run_python("import json\nr = json.load(open('" + work + "/evaluate_2ranks/report.json'))\n"
+                                  "assert len(r['samples']) == 3 * 64, len(r['samples'])\n");
+  EXPECT_EQ(samples.exit_code, 0) << samples.output;
+  auto same = test::run_command(test::python_exe() + " " + test::source_dir() + "/bench/evaluate/compare_reports.py " + work +
+                                "/evaluate_1rank/report.json " + work + "/evaluate_2ranks/report.json");
+  EXPECT_EQ(same.exit_code, 0) << same.output;
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include <torch/torch.h>
 
 #include <map>
+#include <memory>
 
+#include "core/error.h"
 #include "core/random.h"
 #include "tests/common/test_env.h"
 #include "trainer/evaluate/condition_match.h"
@@ -134,9 +136,8 @@ TEST(EvaluateMeasurement, IgnoredConditionsCloseNothing) {
   }
 }
 
-TEST(EvaluateMeasurement, EvaluatorRowsOfCopiedCodesEqualTheReconstructionRow) {
-  Fixture f(40);
-  // A random evaluator of the trained layout, in the five files evaluate reads.
+// A random evaluator of the trained layout.
+std::unique_ptr<TextMotionEvaluator> random_evaluator() {
   EvaluatorDims d;
   d.word_dim = 8, d.text_hidden = 8, d.movement_hidden = 8, d.movement_latent = 8, d.motion_hidden = 8, d.embedding = 8;
   torch::manual_seed(4);
@@ -145,9 +146,14 @@ TEST(EvaluateMeasurement, EvaluatorRowsOfCopiedCodesEqualTheReconstructionRow) {
   std::vector<float> vectors(words.size() * 8);
   SplitMix64 rng(9);
   for (float& v : vectors) v = float(rng.uniform(-1, 1));
-  TextMotionEvaluator ev(net, std::vector<float>(kDim, 0.f), std::vector<float>(kDim, 1.f),
-                         WordVectors(words, vectors, 8), torch::kCPU);
-  f.in.evaluator = &ev;
+  return std::make_unique<TextMotionEvaluator>(net, std::vector<float>(kDim, 0.f), std::vector<float>(kDim, 1.f),
+                                               WordVectors(words, vectors, 8), torch::kCPU);
+}
+
+TEST(EvaluateMeasurement, EvaluatorRowsOfCopiedCodesEqualTheReconstructionRow) {
+  Fixture f(40);
+  const auto ev = random_evaluator();
+  f.in.evaluator = ev.get();
   f.opts.mm_texts = 4;
   f.opts.mm_generations = 3;
   f.opts.mm_pairs = 2;
@@ -166,6 +172,25 @@ TEST(EvaluateMeasurement, EvaluatorRowsOfCopiedCodesEqualTheReconstructionRow) {
   EXPECT_FALSE(rows.at("Real motion").metrics.count("MultiModality"));
   // Every prompt answered once per repeat, plus MultiModality's 4 texts x 3 per task.
   EXPECT_EQ(stub.answered, 3 * 40 * 4 + 4 * 3 * 4);
+}
+
+// More MultiModality pairs than generations is refused before anything is generated.
+TEST(EvaluateMeasurement, MultiModalityPairsBeyondTheGenerationsAreRefusedFirst) {
+  Fixture f(40);
+  const auto ev = random_evaluator();
+  f.in.evaluator = ev.get();
+  f.opts.mm_texts = 4;
+  f.opts.mm_generations = 3;
+  f.opts.mm_pairs = 5;
+  StubAnswers stub(f.items, false);
+  try {
+    evaluate_answers(f.in, stub, f.opts, f.instruct);
+    FAIL() << "accepted 5 pairs among 3 generations";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), 2);
+    EXPECT_NE(std::string(e.what()).find("evaluate.mm_generations"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(stub.answered, 0);
 }
 
 TEST(ConditionMatch, AtItsPlace) {

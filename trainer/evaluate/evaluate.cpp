@@ -14,6 +14,7 @@
 #include "trainer/evaluate/condition_match.h"
 #include "trainer/evaluate/pose_consistency.h"
 #include "trainer/evaluate/report.h"
+#include "trainer/evaluate/sharded_answers.h"
 #include "trainer/evaluator/evaluator_trainer.h"
 #include "trainer/evaluator/metrics.h"
 #include "trainer/evaluator/text_motion_evaluator.h"
@@ -176,6 +177,11 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
     scorer = std::make_unique<Scorer>(*in.evaluator, items, o);
   }
   const bool mm = scorer && o.mm_texts > 0;
+  if (mm && o.mm_generations < o.mm_pairs)
+    throw bad_input("MultiModality draws evaluate.mm_pairs (" + std::to_string(o.mm_pairs) +
+                    ") pairs among each text's generations, but there are " + std::to_string(o.mm_generations))
+        .field("evaluate.mm_generations")
+        .hint("set evaluate.mm_generations >= evaluate.mm_pairs, or evaluate.mm_texts: 0");
   const int64_t mm_items = std::min<int64_t>(o.mm_texts, int64_t(n));
   Progress progress("evaluate", o.repeats * int64_t(n * stride) + (mm ? mm_items * o.mm_generations * int64_t(stride) : 0),
                     "answers");
@@ -303,7 +309,7 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
   return report;
 }
 
-EvaluateReport run_evaluate(const EvaluateJob& job) {
+EvaluateReport run_evaluate(const EvaluateJob& job, Communicator& comm) {
   const MotionsFile motions = read_motions(job.motions_path);
   const CodesFile codes = read_codes(job.codes_path);
   EvaluationInputs in;
@@ -320,11 +326,13 @@ EvaluateReport run_evaluate(const EvaluateJob& job) {
   in.std = job.generate.std;
   in.max_codes = job.generate.opts.max_codes;
   in.seed = job.generate.seed;
-  GeneratorAnswers answers(generator);
-  spdlog::info("evaluate: {} {} motions x {} repeats, tasks t2m + {}", in.items.size(), job.opts.split,
-               job.opts.repeats, fmt::join(job.opts.tasks, ", "));
+  GeneratorAnswers generated(generator);
+  ShardedAnswers answers(generated, comm);
+  if (comm.is_root())
+    spdlog::info("evaluate: {} {} motions x {} repeats, tasks t2m + {}, {} rank{}", in.items.size(), job.opts.split,
+                 job.opts.repeats, fmt::join(job.opts.tasks, ", "), comm.size(), comm.size() > 1 ? "s" : "");
   EvaluateReport report = evaluate_answers(in, answers, job.opts, job.instruct);
-  write_report(job.output_dir, report);
+  if (comm.is_root()) write_report(job.output_dir, report);
   return report;
 }
 

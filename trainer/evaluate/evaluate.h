@@ -22,6 +22,7 @@
 
 namespace mg {
 
+class Communicator;
 class MotionDecoder;
 class TextMotionEvaluator;
 
@@ -87,7 +88,9 @@ struct EvaluationInputs {
 EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& answers, const EvaluateOptions& opts,
                                 const InstructOptions& instruct);
 
-// Loads everything of `job`, answers with the fine-tuned model, writes the report.
-EvaluateReport run_evaluate(const EvaluateJob& job);
+// Loads everything of `job`, answers with the fine-tuned model (each rank of `comm` its
+// share of the prompts, ShardedAnswers), and writes the report on rank 0; every rank
+// returns the same report.
+EvaluateReport run_evaluate(const EvaluateJob& job, Communicator& comm);
 
 }  // namespace mg

@@ -26,6 +26,10 @@ struct EvaluateOptions {
   int64_t mm_generations = 30;
   int64_t mm_pairs = 10;
   int64_t report_samples = 3;          // answers shown per task in report.md
+  // Launch: like finetune, ranks > 1 re-executes under `<mpirun> -np ranks`; the ranks
+  // share the prompts and the report is that of one rank.
+  int ranks = 1;
+  std::string mpirun = "mpirun";
 };
 
 }  // namespace mg
