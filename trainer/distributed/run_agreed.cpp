@@ -21,7 +21,7 @@ void run_agreed(Communicator& comm, const std::function<void()>& fn) {
   comm.allreduce_max(&code, 1);
   if (mine) throw *mine;
   if (code == kExitBadInput) throw bad_input("another rank rejected the input (see its message)");
-  if (code != kExitOk) throw internal_error("another rank failed during setup (see its message)");
+  if (code != kExitOk) throw internal_error("another rank failed (see its message)");
 }
 
 }  // namespace mg

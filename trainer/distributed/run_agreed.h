@@ -1,7 +1,7 @@
 #pragma once
-// Setup steps that can fail on user input run on every rank before any collective of
-// the training loop; run_agreed makes all ranks agree on the outcome, so that no rank
-// proceeds into a collective the others will never join.
+// Steps that can fail on one rank alone (setup on user input, a rank's share of the
+// work) run on every rank before the next collective; run_agreed makes all ranks agree
+// on the outcome, so that no rank proceeds into a collective the others will never join.
 #include <functional>
 
 #include "trainer/distributed/communicator.h"

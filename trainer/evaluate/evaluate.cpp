@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -11,6 +12,7 @@
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/motion/normalization.h"
+#include "trainer/distributed/run_agreed.h"
 #include "trainer/evaluate/condition_match.h"
 #include "trainer/evaluate/pose_consistency.h"
 #include "trainer/evaluate/report.h"
@@ -310,23 +312,25 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
 }
 
 EvaluateReport run_evaluate(const EvaluateJob& job, Communicator& comm) {
-  const MotionsFile motions = read_motions(job.motions_path);
-  const CodesFile codes = read_codes(job.codes_path);
   EvaluationInputs in;
-  in.items = select_eval_items(motions, codes, job.opts, job.codes_path);
-  const MotionGenerator generator(job.generate);
-  in.decoder = &generator.decoder();
+  std::unique_ptr<MotionGenerator> generator;
   std::unique_ptr<TextMotionEvaluator> evaluator;
-  if (!job.opts.evaluator.empty()) {
-    evaluator = std::make_unique<TextMotionEvaluator>(evaluator_files(job.opts.evaluator), motions.feature_dim,
-                                                      resolve_device(job.generate.device));
-    in.evaluator = evaluator.get();
-  }
+  run_agreed(comm, [&] {
+    const MotionsFile motions = read_motions(job.motions_path);
+    const CodesFile codes = read_codes(job.codes_path);
+    in.items = select_eval_items(motions, codes, job.opts, job.codes_path);
+    generator = std::make_unique<MotionGenerator>(job.generate);
+    if (!job.opts.evaluator.empty())
+      evaluator = std::make_unique<TextMotionEvaluator>(evaluator_files(job.opts.evaluator), motions.feature_dim,
+                                                        resolve_device(job.generate.device));
+  });
+  in.decoder = &generator->decoder();
+  in.evaluator = evaluator.get();
   in.mean = job.generate.mean;
   in.std = job.generate.std;
   in.max_codes = job.generate.opts.max_codes;
   in.seed = job.generate.seed;
-  GeneratorAnswers generated(generator);
+  GeneratorAnswers generated(*generator);
   ShardedAnswers answers(generated, comm);
   if (comm.is_root())
     spdlog::info("evaluate: {} {} motions x {} repeats, tasks t2m + {}, {} rank{}", in.items.size(), job.opts.split,

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "trainer/distributed/communicator.h"
+#include "trainer/distributed/run_agreed.h"
 
 namespace mg {
 namespace {
@@ -19,7 +20,8 @@ std::vector<Answer> ShardedAnswers::answer(const std::vector<EvalPrompt>& prompt
   const int world = comm_.size(), rank = comm_.rank();
   std::vector<EvalPrompt> mine;
   for (size_t i = size_t(rank); i < prompts.size(); i += size_t(world)) mine.push_back(prompts[i]);
-  const std::vector<Answer> answered = inner_.answer(mine);
+  std::vector<Answer> answered;
+  run_agreed(comm_, [&] { answered = inner_.answer(mine); });
   if (answered.size() != mine.size()) throw internal_error("ShardedAnswers: the answer source lost prompts");
   std::vector<int64_t> packed;
   for (const Answer& a : answered) pack(a, packed);

@@ -13,6 +13,7 @@ class Communicator;
 class ShardedAnswers : public AnswerSource {
  public:
   // `inner` answers this rank's share; every rank must call answer() with the same prompts.
+  // When `inner` throws on any rank, answer() throws on every rank (run_agreed).
   ShardedAnswers(AnswerSource& inner, Communicator& comm) : inner_(inner), comm_(comm) {}
   std::vector<Answer> answer(const std::vector<EvalPrompt>& prompts) override;
 

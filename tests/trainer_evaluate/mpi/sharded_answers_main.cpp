@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/error.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/evaluate/sharded_answers.h"
 
@@ -55,6 +56,25 @@ TEST(ShardedAnswers, EveryRankGetsTheSingleProcessAnswersInOrder) {
     // Round robin: rank r answers prompts r, r + W, ...
     EXPECT_EQ(inner.seen, n > r ? (n - r + W - 1) / W : 0) << n;
   }
+}
+
+// The last rank's source fails: every rank's answer() throws instead of waiting for it.
+class FailingOnLastRank : public StubAnswers {
+ public:
+  std::vector<Answer> answer(const std::vector<EvalPrompt>& prompts) override {
+    if (g_comm->rank() == g_comm->size() - 1) throw bad_input("no answer here");
+    return StubAnswers::answer(prompts);
+  }
+};
+
+TEST(ShardedAnswers, AFailureOnOneRankFailsEveryRank) {
+  FailingOnLastRank inner;
+  ShardedAnswers sharded(inner, *g_comm);
+  EXPECT_THROW(sharded.answer(prompts_of(10)), Error);
+  // The ranks are still in step: the next collective works.
+  StubAnswers ok;
+  ShardedAnswers again(ok, *g_comm);
+  EXPECT_EQ(again.answer(prompts_of(5)).size(), 5u);
 }
 
 }  // namespace
