@@ -13,6 +13,24 @@ target_compile_definitions(mg_test_common PRIVATE
     MOTIONGPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MOTIONGPT_BIN_DEFAULT="$<TARGET_FILE:motiongpt>")
 
+# mg_mpi_test(<exe> PREFIX <test name prefix> SOURCES ... DEPS ...): GoogleTest cases run
+# on every rank of `mpirun -np 2` and `-np 3` (tests <prefix>_np2, <prefix>_np3, label mpi;
+# CI runs as root, hence --allow-run-as-root), with the main() of common/mpi_test_main.h.
+add_library(mg_test_mpi_main STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/mpi_test_main.cpp)
+target_include_directories(mg_test_mpi_main PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(mg_test_mpi_main PUBLIC GTest::gtest mg_trainer_distributed PRIVATE mg_warnings)
+
+function(mg_mpi_test name)
+  cmake_parse_arguments(ARG "" "PREFIX" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} mg_test_mpi_main mg_warnings)
+  foreach(np 2 3)
+    add_test(NAME ${ARG_PREFIX}_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np ${np} $<TARGET_FILE:${name}>)
+    set_tests_properties(${ARG_PREFIX}_np${np} PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT "OMP_NUM_THREADS=1")
+  endforeach()
+endfunction()
+
 function(mg_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT;COST" "LABELS;DEPS;SOURCES" ${ARGN})
   if(ARG_SOURCES)

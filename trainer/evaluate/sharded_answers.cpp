@@ -1,5 +1,7 @@
 #include "trainer/evaluate/sharded_answers.h"
 
+#include <utility>
+
 #include "core/error.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/distributed/run_agreed.h"
@@ -18,6 +20,7 @@ void pack(const Answer& a, std::vector<int64_t>& out) {
 
 std::vector<Answer> ShardedAnswers::answer(const std::vector<EvalPrompt>& prompts) {
   const int world = comm_.size(), rank = comm_.rank();
+  if (world == 1) return inner_.answer(prompts);
   std::vector<EvalPrompt> mine;
   for (size_t i = size_t(rank); i < prompts.size(); i += size_t(world)) mine.push_back(prompts[i]);
   std::vector<Answer> answered;
@@ -30,7 +33,7 @@ std::vector<Answer> ShardedAnswers::answer(const std::vector<EvalPrompt>& prompt
   // and a chunk of answers is a few kilobytes.
   std::vector<Answer> out(prompts.size());
   for (int root = 0; root < world; ++root) {
-    std::vector<int64_t> buffer = root == rank ? packed : std::vector<int64_t>();
+    std::vector<int64_t> buffer = root == rank ? std::move(packed) : std::vector<int64_t>();
     int64_t words = int64_t(buffer.size());
     broadcast_int64(comm_, words, root);
     buffer.resize(size_t(words));

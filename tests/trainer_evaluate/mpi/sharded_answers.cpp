@@ -3,17 +3,15 @@
 // The stub's answer is a function of the prompt alone, as the generator's is.
 #include <gtest/gtest.h>
 
-#include <memory>
 #include <vector>
 
 #include "core/error.h"
+#include "tests/common/mpi_test_main.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/evaluate/sharded_answers.h"
 
 namespace mg {
 namespace {
-
-Communicator* g_comm = nullptr;
 
 class StubAnswers : public AnswerSource {
  public:
@@ -39,14 +37,14 @@ std::vector<EvalPrompt> prompts_of(size_t n) {
 }
 
 TEST(ShardedAnswers, EveryRankGetsTheSingleProcessAnswersInOrder) {
-  ASSERT_EQ(g_comm->kind(), "mpi");
-  ASSERT_GE(g_comm->size(), 2);
-  const size_t W = size_t(g_comm->size()), r = size_t(g_comm->rank());
+  ASSERT_EQ(test::world().kind(), "mpi");
+  ASSERT_GE(test::world().size(), 2);
+  const size_t W = size_t(test::world().size()), r = size_t(test::world().rank());
   for (size_t n : {size_t(0), size_t(1), W - 1, W, W + 1, size_t(64), size_t(65)}) {
     const std::vector<EvalPrompt> prompts = prompts_of(n);
     StubAnswers direct, inner;
     const std::vector<Answer> want = direct.answer(prompts);
-    ShardedAnswers sharded(inner, *g_comm);
+    ShardedAnswers sharded(inner, test::world());
     const std::vector<Answer> got = sharded.answer(prompts);
     ASSERT_EQ(got.size(), n);
     for (size_t i = 0; i < n; ++i) {
@@ -62,30 +60,20 @@ TEST(ShardedAnswers, EveryRankGetsTheSingleProcessAnswersInOrder) {
 class FailingOnLastRank : public StubAnswers {
  public:
   std::vector<Answer> answer(const std::vector<EvalPrompt>& prompts) override {
-    if (g_comm->rank() == g_comm->size() - 1) throw bad_input("no answer here");
+    if (test::world().rank() == test::world().size() - 1) throw bad_input("no answer here");
     return StubAnswers::answer(prompts);
   }
 };
 
 TEST(ShardedAnswers, AFailureOnOneRankFailsEveryRank) {
   FailingOnLastRank inner;
-  ShardedAnswers sharded(inner, *g_comm);
+  ShardedAnswers sharded(inner, test::world());
   EXPECT_THROW(sharded.answer(prompts_of(10)), Error);
   // The ranks are still in step: the next collective works.
   StubAnswers ok;
-  ShardedAnswers again(ok, *g_comm);
+  ShardedAnswers again(ok, test::world());
   EXPECT_EQ(again.answer(prompts_of(5)).size(), 5u);
 }
 
 }  // namespace
 }  // namespace mg
-
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  std::unique_ptr<mg::Communicator> comm = mg::make_communicator();
-  mg::g_comm = comm.get();
-  const int failed = RUN_ALL_TESTS();
-  int64_t worst = failed;
-  comm->allreduce_max(&worst, 1);
-  return worst == 0 ? 0 : 1;
-}
