@@ -15,6 +15,9 @@ class Progress {
   Progress(std::string label, int64_t total, std::string unit, double log_every_s = 10.0);
   ~Progress();
   void advance(int64_t n = 1);
+  // `n` units were found done already (a resumed run): the total shrinks, so the rate and
+  // ETA count only the work this run does.
+  void skip(int64_t n) { total_ -= n; }
   // Extra text shown after the rate (e.g. "loss 0.123").
   void set_status(std::string status) { status_ = std::move(status); }
   void finish();

@@ -8,6 +8,7 @@
 #include "core/log.h"
 #include "pipeline/stages/generate_setup.h"
 #include "pipeline/stages/mpi_launch.h"
+#include "pipeline/stages/runner.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/evaluate/evaluate.h"
@@ -35,7 +36,11 @@ int run_evaluate_stage(const Config& c, const StageArgs&) {
   job.opts.evaluator = c.in_work_dir(c.evaluate.evaluator);
   job.instruct = c.instruct;
   job.output_dir = output_dir;
+  // Stored answers are reused only by a run whose answers would be the same ones.
+  if (comm->is_root()) job.fingerprint = stage_fingerprint(make_evaluate_stage(), c);
+  broadcast_string(*comm, job.fingerprint);
   EvaluateReport r = run_evaluate(job, *comm);
+  if (r.stopped) return kExitStopped;
   if (comm->is_root()) std::cout << report_markdown(r, "MotionGPT evaluation (" + c.run.name + ")");
   return kExitOk;
 }
@@ -50,7 +55,9 @@ Stage make_evaluate_stage() {
       "Generates for the evaluate.split motions (each conditioned task and the text-only\n"
       "prompt of the same caption) and writes <work_dir>/<evaluate.output>/report.{md,json}.\n"
       "Run it as `mpirun -np N motiongpt evaluate --config FILE`, or set evaluate.ranks: the\n"
-      "ranks share the prompts and the report is the one of a single rank.";
+      "ranks share the prompts and the report is the one of a single rank.\n"
+      "SIGTERM/SIGINT: the current chunk of prompts ends, exit 75; each finished repeat is\n"
+      "kept in <output>/partial/, and the same command again continues from there.";
   s.in_pipeline = true;
   s.sections = {"model", "generate", "vqvae", "instruct", "evaluate"};
   // The weights act through the files (inputs); the ranks and the launcher never change

@@ -21,11 +21,19 @@ namespace mg {
 namespace {
 
 pid_t g_child = 0;
+// mpirun answers SIGTERM/SIGINT by killing its job a few seconds later, whatever the
+// ranks are doing, and then exits 1; SIGUSR2 it forwards to every rank, which treat it
+// as their stop request (trainer/training/stop_signal.h): they finish the step or chunk,
+// save, exit 75, and mpirun exits 75. A second signal is passed on as it is.
 void forward_signal(int sig) {
-  if (g_child > 0) ::kill(g_child, sig);
+  static volatile std::sig_atomic_t relayed = 0;
+  if (g_child <= 0) return;
+  ::kill(g_child, relayed ? sig : SIGUSR2);
+  relayed = 1;
 }
 
-// Runs `argv` and waits for it, passing SIGTERM/SIGINT on; returns its exit code.
+// Runs `argv` and waits for it, passing SIGTERM/SIGINT on (see forward_signal); returns
+// its exit code.
 int spawn_and_wait(const std::vector<std::string>& argv, const std::string& field) {
   std::vector<char*> cargv;
   for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));

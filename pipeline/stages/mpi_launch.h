@@ -1,8 +1,9 @@
 #pragma once
-// Self-launch of the data-parallel stages (finetune, evaluator-train): started without an
-// MPI launcher and with ranks > 1 (e.g. by `pipeline run`), a stage re-executes itself
-// under `<mpirun> -np ranks` with the resolved config and returns mpirun's exit code;
-// SIGTERM/SIGINT reach the ranks through mpirun.
+// Self-launch of the data-parallel stages (finetune, evaluator-train, evaluate): started
+// without an MPI launcher and with ranks > 1 (e.g. by `pipeline run`), a stage
+// re-executes itself under `<mpirun> -np ranks` with the resolved config and returns
+// mpirun's exit code; SIGTERM/SIGINT reach the ranks through mpirun as SIGUSR2, so they
+// stop cleanly and the exit code is 75.
 #include <string>
 #include <vector>
 

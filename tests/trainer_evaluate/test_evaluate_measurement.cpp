@@ -7,14 +7,17 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <filesystem>
 #include <map>
 #include <memory>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/random.h"
 #include "tests/common/test_env.h"
 #include "trainer/evaluate/condition_match.h"
 #include "trainer/evaluate/evaluate.h"
+#include "trainer/evaluate/report.h"
 #include "trainer/evaluator/evaluator_trainer.h"
 #include "trainer/evaluator/text_motion_evaluator.h"
 #include "trainer/vqvae/decode.h"
@@ -191,6 +194,92 @@ TEST(EvaluateMeasurement, MultiModalityPairsBeyondTheGenerationsAreRefusedFirst)
     EXPECT_NE(std::string(e.what()).find("evaluate.mm_generations"), std::string::npos) << e.what();
   }
   EXPECT_EQ(stub.answered, 0);
+}
+
+// Preemption: a stop between two chunks leaves the finished repeats in the store; the
+// next run answers only what is missing and writes the report of an uninterrupted run.
+struct ResumeFixture : Fixture {
+  std::unique_ptr<TextMotionEvaluator> ev = random_evaluator();
+  ResumeFixture() : Fixture(40) {
+    in.evaluator = ev.get();
+    opts.mm_texts = 4;
+    opts.mm_generations = 3;
+    opts.mm_pairs = 2;
+    opts.diversity_pairs = 20;
+  }
+  std::string report_json(const EvaluateReport& r, const std::string& name) {
+    write_report(dir / name, r);
+    return read_file(dir / name + "/report.json");
+  }
+};
+
+TEST(EvaluateResume, AStoppedEvaluationContinuesToTheUninterruptedReport) {
+  ResumeFixture f;
+  StubAnswers whole(f.items, false);
+  const std::string expected = f.report_json(evaluate_answers(f.in, whole, f.opts, f.instruct), "whole");
+  const int64_t all = whole.answered;  // 3 repeats x 160 prompts + 4 tasks x 12
+
+  const AnswerStore store(f.dir / "partial", "fp-1");
+  EvaluateResume resume;
+  resume.store = &store;
+  int asked = 0;
+  resume.stop = [&asked] { return ++asked == 5; };  // a repeat is 3 chunks: stop inside repeat 1
+  StubAnswers first(f.items, false);
+  EXPECT_TRUE(evaluate_answers(f.in, first, f.opts, f.instruct, resume).stopped);
+  EXPECT_EQ(first.answered, 160 + 64);
+  EXPECT_TRUE(std::filesystem::exists(store.path_of("repeat-000")));
+  EXPECT_FALSE(std::filesystem::exists(store.path_of("repeat-001")));
+
+  resume.stop = nullptr;
+  StubAnswers second(f.items, false);
+  const EvaluateReport r = evaluate_answers(f.in, second, f.opts, f.instruct, resume);
+  ASSERT_FALSE(r.stopped);
+  EXPECT_EQ(second.answered, all - 160);  // repeat 0 came from the store
+  EXPECT_EQ(f.report_json(r, "resumed"), expected);
+
+  // A third run finds every part: it answers nothing and still gives the same report.
+  StubAnswers third(f.items, false);
+  EXPECT_EQ(f.report_json(evaluate_answers(f.in, third, f.opts, f.instruct, resume), "third"), expected);
+  EXPECT_EQ(third.answered, 0);
+}
+
+TEST(EvaluateResume, PartsOfOtherSettingsAreAnsweredAgain) {
+  ResumeFixture f;
+  EvaluateResume resume;
+  const AnswerStore old_store(f.dir / "partial", "fp-old");
+  resume.store = &old_store;
+  StubAnswers ignoring(f.items, true);  // different answers under the old settings
+  evaluate_answers(f.in, ignoring, f.opts, f.instruct, resume);
+
+  const AnswerStore store(f.dir / "partial", "fp-new");
+  resume.store = &store;
+  StubAnswers copying(f.items, false);
+  const std::string got = f.report_json(evaluate_answers(f.in, copying, f.opts, f.instruct, resume), "new");
+  EXPECT_EQ(copying.answered, ignoring.answered);
+  StubAnswers plain(f.items, false);
+  EXPECT_EQ(got, f.report_json(evaluate_answers(f.in, plain, f.opts, f.instruct), "plain"));
+}
+
+TEST(EvaluateResume, ADamagedPartNamesItsFileAndField) {
+  ResumeFixture f;
+  const AnswerStore store(f.dir / "partial", "fp-1");
+  EvaluateResume resume;
+  resume.store = &store;
+  StubAnswers stub(f.items, false);
+  evaluate_answers(f.in, stub, f.opts, f.instruct, resume);
+  const std::string path = store.path_of("repeat-001");
+  std::string text = read_file(path);
+  text.replace(text.find("\"codes\":["), 9, "\"codes\":[-");
+  write_file_atomically(path, text);
+  try {
+    evaluate_answers(f.in, stub, f.opts, f.instruct, resume);
+    FAIL() << "read a negative code";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), 2);
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("answers[0].codes"), std::string::npos) << m;
+  }
 }
 
 TEST(ConditionMatch, AtItsPlace) {

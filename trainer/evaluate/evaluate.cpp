@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -20,6 +22,7 @@
 #include "trainer/evaluator/evaluator_trainer.h"
 #include "trainer/evaluator/metrics.h"
 #include "trainer/evaluator/text_motion_evaluator.h"
+#include "trainer/training/stop_signal.h"
 #include "trainer/runtime/device.h"
 #include "trainer/vqvae/decode.h"
 
@@ -71,16 +74,34 @@ std::string row_name(TaskKind t) {
   return "";
 }
 
-// Answers `prompts` in chunks, advancing the progress line.
-std::vector<Answer> answer_all(AnswerSource& source, const std::vector<EvalPrompt>& prompts, Progress& progress) {
+// The answers of one part of the evaluation: the stored ones of an earlier run, or
+// generated in chunks (advancing the progress line) and stored. nullopt when a stop was
+// agreed between two chunks.
+std::optional<std::vector<Answer>> answers_of(const std::string& part, AnswerSource& source,
+                                              const std::vector<EvalPrompt>& prompts, Progress& progress,
+                                              const EvaluateResume& resume) {
+  if (resume.store)
+    if (auto stored = resume.store->load(part, prompts.size())) {
+      spdlog::info("evaluate: {} answers of {} from {}", stored->size(), part, resume.store->path_of(part));
+      progress.skip(int64_t(prompts.size()));
+      return stored;
+    }
   std::vector<Answer> out;
   for (size_t b = 0; b < prompts.size(); b += kAnswerChunk) {
+    if (resume.stop && resume.stop()) return std::nullopt;
     const std::vector<EvalPrompt> chunk(prompts.begin() + long(b),
                                         prompts.begin() + long(std::min(prompts.size(), b + kAnswerChunk)));
     for (Answer& a : source.answer(chunk)) out.push_back(std::move(a));
     progress.advance(int64_t(chunk.size()));
   }
+  if (resume.store && resume.save) resume.store->save(part, out);
   return out;
+}
+
+std::string repeat_part(int64_t rep) {
+  char name[32];
+  std::snprintf(name, sizeof name, "repeat-%03lld", static_cast<long long>(rep));
+  return name;
 }
 
 // The evaluator's scores of motion sets against the items' ground truth and captions.
@@ -149,10 +170,16 @@ MetricValue over_repeats(const std::vector<double>& v) {
   return {m.mean, m.interval};
 }
 
+EvaluateReport stopped_report() {
+  EvaluateReport r;
+  r.stopped = true;
+  return r;
+}
+
 }  // namespace
 
 EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source, const EvaluateOptions& o,
-                                const InstructOptions& instruct) {
+                                const InstructOptions& instruct, const EvaluateResume& resume) {
   std::vector<TaskKind> tasks;
   for (const auto& t : o.tasks) {
     const TaskKind k = parse_task(t);
@@ -197,7 +224,9 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
   std::vector<TaskAccum> acc(tasks.size());
   for (int64_t rep = 0; rep < o.repeats; ++rep) {
     const std::vector<EvalPrompt> prompts = repeat_prompts(items, tasks, rep, in.seed, instruct);
-    const std::vector<Answer> answers = answer_all(source, prompts, progress);
+    const std::optional<std::vector<Answer>> answered = answers_of(repeat_part(rep), source, prompts, progress, resume);
+    if (!answered) return stopped_report();
+    const std::vector<Answer>& answers = *answered;
     std::vector<Motion> motions;
     for (const Answer& a : answers) motions.push_back(decode(in, codes_or_fallback(a, in.max_codes)));
     std::vector<std::vector<double>> recon(tasks.size()), vel(tasks.size()), recon_t(tasks.size()),
@@ -279,9 +308,10 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
         for (int64_t i : shuffled_range(int64_t(n), rng))
           if (int64_t(chosen.size()) < mm_items) chosen.push_back(size_t(i));
         const auto prompts = multimodality_prompts(items, chosen, task, o.mm_generations, in.seed, instruct);
+        const auto answered = answers_of(std::string("multimodality-") + task_name(task), source, prompts, progress, resume);
+        if (!answered) return stopped_report();
         std::vector<Motion> set;
-        for (const Answer& a : answer_all(source, prompts, progress))
-          set.push_back(decode(in, codes_or_fallback(a, in.max_codes)));
+        for (const Answer& a : *answered) set.push_back(decode(in, codes_or_fallback(a, in.max_codes)));
         auto emb = scorer->embed(set);
         const double v = multimodality(emb.view({mm_items, o.mm_generations, emb.size(1)}), int(o.mm_pairs),
                                        seed_for(in.seed, {kMmStream, uint64_t(task), 1}));
@@ -335,8 +365,27 @@ EvaluateReport run_evaluate(const EvaluateJob& job, Communicator& comm) {
   if (comm.is_root())
     spdlog::info("evaluate: {} {} motions x {} repeats, tasks t2m + {}, {} rank{}", in.items.size(), job.opts.split,
                  job.opts.repeats, fmt::join(job.opts.tasks, ", "), comm.size(), comm.size() > 1 ? "s" : "");
-  EvaluateReport report = evaluate_answers(in, answers, job.opts, job.instruct);
-  if (comm.is_root()) write_report(job.output_dir, report);
+  install_stop_handlers();
+  const AnswerStore store(job.output_dir + "/partial", job.fingerprint);
+  EvaluateResume resume;
+  resume.store = job.fingerprint.empty() ? nullptr : &store;
+  resume.save = comm.is_root();
+  resume.stop = [&comm] {
+    int64_t stop = stop_requested() ? 1 : 0;
+    comm.allreduce_max(&stop, 1);
+    return stop > 0;
+  };
+  EvaluateReport report = evaluate_answers(in, answers, job.opts, job.instruct, resume);
+  if (report.stopped) {
+    if (comm.is_root())
+      spdlog::warn("evaluate: stop requested (signal {}); the finished parts are in {}/partial", stop_signal_number(),
+                   job.output_dir);
+    return report;
+  }
+  if (comm.is_root()) {
+    write_report(job.output_dir, report);
+    store.remove_all();
+  }
   return report;
 }
 

@@ -10,12 +10,14 @@
 //     share of the text-only-to-floor gap the condition closes.
 // Each value is the mean and 95% interval over `repeats`. Writes report.json and
 // report.md into the output folder.
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "dataprep/instruct/instruct_options.h"
 #include "trainer/evaluate/answer_source.h"
+#include "trainer/evaluate/answer_store.h"
 #include "trainer/evaluate/evaluate_items.h"
 #include "trainer/evaluate/evaluate_options.h"
 #include "trainer/generate/generate.h"
@@ -32,6 +34,9 @@ struct EvaluateJob {
   EvaluateOptions opts;
   InstructOptions instruct;     // condition sizes (init/last codes, key counts)
   std::string output_dir;
+  // What the answers depend on (the stage's fingerprint): finished parts are kept in
+  // <output_dir>/partial/ under it, and a run with the same one continues from them.
+  std::string fingerprint;
 };
 
 struct MetricValue {
@@ -71,6 +76,9 @@ struct EvaluateReport {
   int64_t items = 0, repeats = 0;
   std::string split = "test";        // where the items come from
   int64_t pool = 32;                 // R-Precision pool size (evaluate.batch)
+  // Ended early on a stop request (SIGTERM/SIGINT): nothing above is filled in; the
+  // finished parts are in the AnswerStore.
+  bool stopped = false;
 };
 
 // What an evaluation measures against: the items, the VQ-VAE decoder (for the answers'
@@ -84,13 +92,24 @@ struct EvaluationInputs {
   uint64_t seed = 1234;
 };
 
+// Preemption (docs/method.md#preemptible-evaluation). `store` keeps and gives back the
+// answers of finished parts (nullptr: none); `stop` is asked between chunks of prompts and
+// must give every rank the same answer (run_evaluate agrees on it over the ranks).
+struct EvaluateResume {
+  const AnswerStore* store = nullptr;
+  bool save = true;                   // write finished parts (rank 0 only under MPI)
+  std::function<bool()> stop;         // empty: never stop
+};
+
 // The measurement itself, for any answer source (tests use stubs).
 EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& answers, const EvaluateOptions& opts,
-                                const InstructOptions& instruct);
+                                const InstructOptions& instruct, const EvaluateResume& resume = {});
 
 // Loads everything of `job`, answers with the fine-tuned model (each rank of `comm` its
 // share of the prompts, ShardedAnswers), and writes the report on rank 0; every rank
-// returns the same report.
+// returns the same report. SIGTERM/SIGINT end it between chunks of prompts with
+// report.stopped set; the next run with the same fingerprint continues from the finished
+// parts and writes the report an uninterrupted run would.
 EvaluateReport run_evaluate(const EvaluateJob& job, Communicator& comm);
 
 }  // namespace mg
