@@ -14,6 +14,8 @@ void bind(Binder& b, GenerateOptions& o) {
   b.field("constrained", o.constrained);
   b.field("batch_size", o.batch_size).min(int64_t(1));
   b.field("seed", o.seed).min(int64_t(0));
+  b.field("ranks", o.ranks).min(1).max(4096);
+  b.field("mpirun", o.mpirun);
   b.field("tasks", o.tasks);
   b.field("samples_per_task", o.samples_per_task).min(int64_t(1));
   b.field("split", o.split).one_of({"train", "val", "test"});

@@ -62,7 +62,8 @@ Stage make_evaluate_stage() {
   s.sections = {"model", "generate", "vqvae", "instruct", "evaluate"};
   // The weights act through the files (inputs); the ranks and the launcher never change
   // the report.
-  s.excluded_keys = {"vqvae.dir", "vqvae.train", "evaluate.ranks", "evaluate.mpirun"};
+  s.excluded_keys = {"vqvae.dir", "vqvae.train", "evaluate.ranks", "evaluate.mpirun", "generate.ranks",
+                     "generate.mpirun"};
   s.inputs = [](const Config& c) {
     auto in = generate_inputs(c);
     if (!c.evaluate.evaluator.empty()) in.push_back(c.in_work_dir(c.evaluate.evaluator));

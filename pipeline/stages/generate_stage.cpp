@@ -1,10 +1,15 @@
 #include "core/error.h"
+#include "core/log.h"
 #include "pipeline/stages/generate_setup.h"
+#include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
+#include "trainer/distributed/communicator.h"
 #include "trainer/generate/answer_parser.h"
 #include "trainer/generate/pose_condition.h"
 #include "trainer/generate/sample_writer.h"
+#include "trainer/generate/sharded_generate.h"
 #include "trainer/generate/split_prompts.h"
+#include "trainer/runtime/compute_threads.h"
 
 namespace mg {
 namespace {
@@ -82,10 +87,13 @@ Stage make_generate_stage() {
       "  --from-split              what `pipeline run` makes: generate.samples_per_task samples\n"
       "      per generate.tasks entry from the first generate.split motions, and index.json\n"
       "A flag that does not apply to the chosen mode is an error. Samples go to\n"
-      "<work_dir>/<generate.output>/<name>/.";
+      "<work_dir>/<generate.output>/<name>/. Under `mpirun -np N` (or with generate.ranks)\n"
+      "the ranks share the prompts; every sample is the one of a single process.";
   s.in_pipeline = true;
   s.sections = {"model", "generate", "vqvae", "instruct"};
-  s.excluded_keys = {"vqvae.dir", "vqvae.train"};  // they act through the weights, an input
+  // The weights act through the files (inputs); the ranks and the launcher never change
+  // a sample.
+  s.excluded_keys = {"vqvae.dir", "vqvae.train", "generate.ranks", "generate.mpirun"};
   s.flags = {{"text", "motion description", true, ""},
              {"task", "t2m | init | last | key | inbetween (with --text)", true, "t2m"},
              {"codes", "condition codes, e.g. 12,40,301", true, ""},
@@ -99,16 +107,21 @@ Stage make_generate_stage() {
   s.outputs = [](const Config& c) { return std::vector<std::string>{c.in_work_dir(c.generate.output) + "/index.json"}; };
   s.run = [](const Config& c, const StageArgs& a) {
     const std::string mode = checked_mode(a);
-    GenerateJob job = make_generate_job(c);
-    if (mode == "from-split") {
-      const auto prompts = split_prompts(c.in_work_dir(c.data.output), c.in_work_dir(c.tokenize.output),
-                                         c.generate, c.instruct, job.seed);
-      write_sample_index(job.output_dir, run_generate(job, prompts));
-      return 0;
+    if (!launched_by_mpi() && c.generate.ranks > 1)
+      return launch_under_mpirun(c, "generate", c.generate.ranks, c.generate.mpirun, "generate.mpirun",
+                                 c.in_work_dir(c.generate.output), a.as_argv());
+    std::unique_ptr<Communicator> comm = make_communicator();
+    if (comm->size() > 1) {
+      init_logging(comm->rank(), c.run.log_level);
+      set_compute_threads(threads_per_process(c.run.threads, comm->local_size()));
     }
-    for (const auto& r : run_generate(job, cli_prompts(job, a)))
-      spdlog::info("{}: {} codes{} -> {}", r.prompt.name, r.codes.size(),
-                   r.strict_ok ? "" : " (answer did not parse: " + r.error + ")", r.dir);
+    GenerateJob job = make_generate_job(c);
+    const std::vector<PromptSpec> prompts =
+        mode == "from-split" ? split_prompts(c.in_work_dir(c.data.output), c.in_work_dir(c.tokenize.output),
+                                             c.generate, c.instruct, job.seed)
+                             : cli_prompts(job, a);
+    const std::vector<Json> index = generate_sharded(job, prompts, *comm);
+    if (mode == "from-split" && comm->is_root()) write_sample_index(job.output_dir, index);
     return 0;
   };
   return s;

@@ -32,6 +32,9 @@ class StageArgs {
   std::string get(const std::string& name) const;
   // Integer value; throws mg::Error (exit 2) naming the flag when it is not an integer.
   int64_t get_int(const std::string& name) const;
+  // The given flags in argv form ("--text", "a person waves", "--from-split"): what a
+  // stage that re-launches itself under mpirun passes on.
+  std::vector<std::string> as_argv() const;
 
  private:
   std::map<std::string, std::string> values_;

@@ -23,4 +23,14 @@ int64_t StageArgs::get_int(const std::string& name) const {
   throw bad_input("expected an integer, got '" + v + "'").field("--" + name);
 }
 
+std::vector<std::string> StageArgs::as_argv() const {
+  std::vector<std::string> argv;
+  for (const auto& [name, value] : values_) {
+    argv.push_back("--" + name);
+    for (const auto& f : flags_)
+      if (f.name == name && f.takes_value) argv.push_back(value);
+  }
+  return argv;
+}
+
 }  // namespace mg

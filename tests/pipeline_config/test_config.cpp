@@ -72,6 +72,15 @@ TEST(Config, ReversedTasksAndAnswerNoiseNameTheirKeys) {
   EXPECT_NE(e.find("finetune.answer_noise"), std::string::npos) << e;
 }
 
+// The launch keys of the stages that run on several ranks: a count below 1 is refused
+// naming the key.
+TEST(Config, RankCountsNameTheirKeys) {
+  for (const char* section : {"finetune", "evaluate", "generate", "evaluator_train"}) {
+    const std::string e = error_of(std::string(section) + ":\n  ranks: 0\n");
+    EXPECT_NE(e.find(std::string(section) + ".ranks"), std::string::npos) << e;
+  }
+}
+
 TEST(Config, InvalidYamlNamesLine) {
   std::string e = error_of("run:\n  name: [unclosed\n");
   EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;

@@ -1,7 +1,10 @@
 // generate_tokens: the KV-cache path equals the no-cache baseline (the whole prefix
 // re-run every step) token for token under greedy sampling, for a batch of prompts of
 // different lengths, with and without the grammar (rows then finish at different
-// steps); and a prompt's sampled answer does not depend on what it is batched with.
+// steps); a prompt's sampled answer does not depend on what it is batched with; and with
+// continuous batching (fewer slots than prompts, a finished row's slot refilled at once)
+// every answer is the one the prompt gets alone, in fewer steps than static batching;
+// per-prompt token limits.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -116,6 +119,67 @@ TEST_F(TokenGeneration, SampledAnswerIsIndependentOfTheBatch) {
   bool any_differs = false;
   for (size_t i = 0; i < rows.size(); ++i) any_differs |= reseeded[i].tokens != batch[i].tokens;
   EXPECT_TRUE(any_differs);
+}
+
+TEST_F(TokenGeneration, ContinuousBatchingGivesEachPromptItsOwnAnswerInFewerSteps) {
+  // 12 prompts whose answers end at different steps: the grammar allows 1 to 6 codes and
+  // plain sampling at temperature 1 picks different lengths.
+  std::vector<std::vector<int64_t>> rows;
+  std::vector<uint64_t> seeds;
+  const auto base = prompts();
+  for (int k = 0; k < 12; ++k) {
+    rows.push_back(base[size_t(k) % base.size()]);
+    seeds.push_back(uint64_t(1000 + 7 * k));
+  }
+  CodeGrammar grammar(*tok_, test::kTinyCodebook, 6);
+  TokenGenerationOptions opt;
+  opt.sampling = {1.0, 0, 1.0};
+  opt.max_new_tokens = 24;
+  opt.eos_id = tok_->eos_id();
+  std::vector<GeneratedTokens> alone;
+  std::set<size_t> lengths;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    alone.push_back(generate_tokens(*lm_.model, {rows[i]}, {seeds[i]}, opt, &grammar)[0]);
+    lengths.insert(alone.back().tokens.size());
+  }
+  ASSERT_GE(lengths.size(), 3u) << "the answers should differ in length";
+  for (bool cache : {true, false}) {
+    opt.use_cache = cache;
+    opt.slots = 3;
+    GenerationStats cont, stat;
+    opt.continuous = true;
+    const auto c = generate_tokens(*lm_.model, rows, seeds, opt, &grammar, &cont);
+    opt.continuous = false;
+    const auto s = generate_tokens(*lm_.model, rows, seeds, opt, &grammar, &stat);
+    for (size_t i = 0; i < rows.size(); ++i) {
+      EXPECT_EQ(c[i].tokens, alone[i].tokens) << "row " << i << (cache ? "" : " (no cache)");
+      EXPECT_EQ(c[i].ended, alone[i].ended) << "row " << i;
+      EXPECT_EQ(s[i].tokens, alone[i].tokens) << "row " << i << " (static)";
+    }
+    // Both draw one token per answer token and EOS; continuous needs fewer steps for it.
+    int64_t draws = 0;
+    for (const auto& a : alone) draws += int64_t(a.tokens.size()) + (a.ended ? 1 : 0);
+    EXPECT_EQ(cont.row_steps, draws);
+    EXPECT_EQ(stat.row_steps, draws);
+    EXPECT_EQ(cont.slots, 3);
+    EXPECT_LT(cont.steps, stat.steps);
+    EXPECT_GE(cont.steps, (draws + 2) / 3);
+  }
+  // Per-prompt limits: each answer stops at its own, with the prefix it has unlimited.
+  opt.use_cache = true;
+  opt.continuous = true;
+  opt.eos_id = -1;
+  opt.max_new_tokens = 9;
+  const auto free_run = generate_tokens(*lm_.model, rows, seeds, opt, nullptr);
+  for (size_t i = 0; i < rows.size(); ++i) opt.max_new_tokens_of.push_back(1 + int64_t(i % 5) * 2);
+  const auto limited = generate_tokens(*lm_.model, rows, seeds, opt, nullptr);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const size_t limit = size_t(opt.max_new_tokens_of[i]);
+    ASSERT_EQ(limited[i].tokens.size(), limit) << "row " << i;
+    EXPECT_FALSE(limited[i].ended);
+    EXPECT_TRUE(std::equal(limited[i].tokens.begin(), limited[i].tokens.end(), free_run[i].tokens.begin()))
+        << "row " << i;
+  }
 }
 
 }  // namespace

@@ -68,6 +68,7 @@ struct MotionGenerator::Impl {
     gen.sampling = {job.opts.temperature, job.opts.top_k, job.opts.top_p};
     gen.max_new_tokens = job.opts.max_new_tokens;
     gen.eos_id = tokenizer.eos_id();
+    gen.slots = std::max<int64_t>(1, job.opts.batch_size);
   }
 
   static std::string tokenizer_path(const GenerateJob& j) {
@@ -89,40 +90,38 @@ std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec
   impl_->model->eval();
   const Tokenizer& tokenizer = impl_->tokenizer;
   std::vector<SampleResult> results(prompts.size());
-  const size_t batch = size_t(std::max<int64_t>(1, job.opts.batch_size));
-  for (size_t begin = 0; begin < prompts.size(); begin += batch) {
-    const size_t end = std::min(prompts.size(), begin + batch);
-    std::vector<std::vector<int64_t>> ids;
-    std::vector<uint64_t> seeds;
-    for (size_t i = begin; i < end; ++i) {
-      std::vector<int64_t> row = {tokenizer.bos_id()};
-      for (int t : tokenizer.encode(prompt_text(prompts[i]))) row.push_back(t);
-      ids.push_back(std::move(row));
-      seeds.push_back(seed_for(job.seed, {prompts[i].seed_key}));
-    }
-    auto out = generate_tokens(*impl_->model, ids, seeds, impl_->gen, impl_->grammar.get());
-    for (size_t i = begin; i < end; ++i) {
-      SampleResult& r = results[i];
-      r.prompt = prompts[i];
-      r.ended = out[i - begin].ended;
-      std::vector<int> toks(out[i - begin].tokens.begin(), out[i - begin].tokens.end());
-      r.answer = tokenizer.decode(toks);
-      ParsedAnswer parsed = parse_code_answer(r.answer, job.vqvae.nb_code);
-      r.strict_ok = parsed.strict_ok && r.ended;
-      // A cut-off answer is reported as cut off first (a constrained one can fail only so;
-      // its text may then end in a comma), with the parse failure after it.
-      r.error = r.ended ? parsed.error
-                        : "no EOS within max_new_tokens" + (parsed.strict_ok ? "" : " (" + parsed.error + ")");
-      r.codes = parsed.codes;
-      if (int64_t(r.codes.size()) > job.opts.max_codes) r.codes.resize(size_t(job.opts.max_codes));
-      r.answer_reversed = std::find(job.reversed_tasks.begin(), job.reversed_tasks.end(), r.prompt.task) !=
-                          job.reversed_tasks.end();
-      if (r.answer_reversed) std::reverse(r.codes.begin(), r.codes.end());
-      if (!r.codes.empty()) {
-        DecodedMotion m = impl_->decoder.decode(r.codes);
-        r.features = std::move(m.features);
-        r.joints = std::move(m.positions);
-      }
+  std::vector<std::vector<int64_t>> ids;
+  std::vector<uint64_t> seeds;
+  for (const PromptSpec& p : prompts) {
+    std::vector<int64_t> row = {tokenizer.bos_id()};
+    for (int t : tokenizer.encode(prompt_text(p))) row.push_back(t);
+    ids.push_back(std::move(row));
+    seeds.push_back(seed_for(job.seed, {p.seed_key}));
+  }
+  // Continuous batching: batch_size rows decode at once, a finished row's slot goes to
+  // the next prompt.
+  const auto out = generate_tokens(*impl_->model, ids, seeds, impl_->gen, impl_->grammar.get());
+  for (size_t i = 0; i < prompts.size(); ++i) {
+    SampleResult& r = results[i];
+    r.prompt = prompts[i];
+    r.ended = out[i].ended;
+    std::vector<int> toks(out[i].tokens.begin(), out[i].tokens.end());
+    r.answer = tokenizer.decode(toks);
+    ParsedAnswer parsed = parse_code_answer(r.answer, job.vqvae.nb_code);
+    r.strict_ok = parsed.strict_ok && r.ended;
+    // A cut-off answer is reported as cut off first (a constrained one can fail only so;
+    // its text may then end in a comma), with the parse failure after it.
+    r.error = r.ended ? parsed.error
+                      : "no EOS within max_new_tokens" + (parsed.strict_ok ? "" : " (" + parsed.error + ")");
+    r.codes = parsed.codes;
+    if (int64_t(r.codes.size()) > job.opts.max_codes) r.codes.resize(size_t(job.opts.max_codes));
+    r.answer_reversed = std::find(job.reversed_tasks.begin(), job.reversed_tasks.end(), r.prompt.task) !=
+                        job.reversed_tasks.end();
+    if (r.answer_reversed) std::reverse(r.codes.begin(), r.codes.end());
+    if (!r.codes.empty()) {
+      DecodedMotion m = impl_->decoder.decode(r.codes);
+      r.features = std::move(m.features);
+      r.joints = std::move(m.positions);
     }
   }
   impl_->model->train(was_training);

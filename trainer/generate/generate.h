@@ -72,8 +72,8 @@ class MotionGenerator {
   ~MotionGenerator();
 
   // Validates every prompt first (condition codes < codebook size, non-empty text, unique
-  // names; mg::Error BadInput otherwise), then generates in batches of opts.batch_size
-  // and decodes the answers. Writes no files.
+  // names; mg::Error BadInput otherwise), then generates opts.batch_size at a time with
+  // continuous batching and decodes the answers. Writes no files.
   std::vector<SampleResult> generate(const std::vector<PromptSpec>& prompts) const;
   const MotionDecoder& decoder() const;
 

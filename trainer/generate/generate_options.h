@@ -21,8 +21,12 @@ struct GenerateOptions {
   int64_t max_new_tokens = 200;
   int64_t max_codes = 49;            // longest answer accepted (196 frames / 4)
   bool constrained = true;           // only tokens that keep the answer a valid code list
-  int64_t batch_size = 16;
+  int64_t batch_size = 16;           // rows decoded at once (continuous batching)
   int64_t seed = 0;                  // 0 = run.seed
+  // Launch: like finetune, ranks > 1 re-executes under `<mpirun> -np ranks`; the ranks
+  // share the prompts and each sample is the one of a single process.
+  int ranks = 1;
+  std::string mpirun = "mpirun";
 
   // What the pipeline's generate stage makes: for each task, `samples_per_task` prompts
   // built from the first test-split motions (their caption; conditions from their codes).

@@ -86,19 +86,19 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
   return dir;
 }
 
-void write_sample_index(const std::string& output_dir, const std::vector<SampleResult>& results) {
-  Json arr = Json::array();
-  for (const auto& r : results) {
-    Json j = Json::object();
-    j["name"] = r.prompt.name;
-    j["task"] = task_name(r.prompt.task);
-    j["text"] = r.prompt.text;
-    j["parsed"] = r.strict_ok;
-    j["codes"] = int64_t(r.codes.size());
-    j["dir"] = r.dir;
-    arr.push_back(j);
-  }
-  write_file_atomically(output_dir + "/index.json", arr.dump(2) + "\n");
+Json sample_index_entry(const SampleResult& r) {
+  Json j = Json::object();
+  j["name"] = r.prompt.name;
+  j["task"] = task_name(r.prompt.task);
+  j["text"] = r.prompt.text;
+  j["parsed"] = r.strict_ok;
+  j["codes"] = int64_t(r.codes.size());
+  j["dir"] = r.dir;
+  return j;
+}
+
+void write_sample_index(const std::string& output_dir, const std::vector<Json>& entries) {
+  write_file_atomically(output_dir + "/index.json", Json(Json::Array(entries)).dump(2) + "\n");
 }
 
 }  // namespace mg

@@ -1,7 +1,9 @@
 #pragma once
 // The files of one generated sample (see generate.h).
 #include <string>
+#include <vector>
 
+#include "core/json.h"
 #include "trainer/generate/generate.h"
 
 namespace mg {
@@ -10,9 +12,10 @@ namespace mg {
 // folder's sample.json is written last.
 std::string write_sample(const GenerateJob& job, const SampleResult& r);
 
-// <output_dir>/index.json, one entry per sample (name, task, text, parsed, codes, dir),
-// written atomically.
-void write_sample_index(const std::string& output_dir, const std::vector<SampleResult>& results);
+// The index entry of a sample: {name, task, text, parsed, codes (count), dir}.
+Json sample_index_entry(const SampleResult& r);
+// <output_dir>/index.json, the entries in order, written atomically.
+void write_sample_index(const std::string& output_dir, const std::vector<Json>& entries);
 
 // Frames of the generated motion that show the pose condition: the first / last
 // windows for init / last / inbetween, and every window whose code is a key code.

@@ -43,73 +43,189 @@ torch::Tensor allowed_mask(const CodeGrammar& g, const std::vector<CodeGrammar::
   return mask;
 }
 
+// The batch being decoded: which prompt each slot holds, its text so far, its grammar
+// state, and the KV cache whose row i belongs to slot i.
+class Batch {
+ public:
+  Batch(LlamaModel& model, const std::vector<std::vector<int64_t>>& prompts, const TokenGenerationOptions& opt,
+        int64_t slots, int64_t capacity)
+      : model_(model), prompts_(prompts), opt_(opt), dev_(model.device()), row_(size_t(slots), -1),
+        seqs_(size_t(slots)), states_(size_t(slots)), produced_(size_t(slots), 0) {
+    if (opt.use_cache) cache_ = model.new_cache(slots, capacity);
+    for (auto& s : states_) s.done = true;
+  }
+
+  int64_t slots() const { return int64_t(row_.size()); }
+  int64_t prompt_of(int64_t i) const { return row_[size_t(i)]; }
+  bool empty() const {
+    return std::all_of(row_.begin(), row_.end(), [](int64_t r) { return r < 0; });
+  }
+  std::vector<CodeGrammar::State>& states() { return states_; }
+
+  // Puts prompts[p] into slot i for each (i, p), and computes their next-token logits:
+  // all slots at once in one batched prefill, or each new one alone (its cache row only).
+  void admit(const std::vector<std::pair<int64_t, int64_t>>& entries) {
+    for (auto [i, p] : entries) {
+      row_[size_t(i)] = p;
+      seqs_[size_t(i)] = prompts_[size_t(p)];
+      states_[size_t(i)] = {};
+      produced_[size_t(i)] = 0;
+    }
+    if (!opt_.use_cache) return;  // the next step's full forward covers them
+    if (int64_t(entries.size()) == slots()) {
+      std::vector<int64_t> lengths;
+      int64_t width = 0;
+      for (const auto& s : seqs_) lengths.push_back(int64_t(s.size())), width = std::max(width, int64_t(s.size()));
+      cache_.lengths.zero_();
+      logits_ = last_logits(model_.forward_cached(pad_rows(seqs_, width).to(dev_), cache_,
+                                                  torch::tensor(lengths, torch::kLong).to(dev_)),
+                            lengths);
+      return;
+    }
+    for (auto [i, p] : entries) {
+      // The slot's cache row as a batch of one (views: the writes land in the batch's
+      // cache); positions restart at 0, so the old answer's entries are overwritten or
+      // masked.
+      KvCache row;
+      for (size_t l = 0; l < cache_.k.size(); ++l) {
+        row.k.push_back(cache_.k[l].narrow(0, i, 1));
+        row.v.push_back(cache_.v[l].narrow(0, i, 1));
+      }
+      row.lengths = torch::zeros({1}, torch::kLong);
+      const int64_t len = int64_t(seqs_[size_t(i)].size());
+      torch::Tensor l = last_logits(model_.forward_cached(pad_rows({seqs_[size_t(i)]}, len).to(dev_), row,
+                                                          torch::tensor({len}, torch::kLong).to(dev_)),
+                                    {len});
+      cache_.lengths[i] = len;
+      logits_[i].copy_(l[0]);
+    }
+  }
+
+  // Next-token logits (slots, V); rows of empty slots are neutral (their draws are
+  // discarded, but must be valid).
+  torch::Tensor logits() {
+    if (!opt_.use_cache) {
+      std::vector<std::vector<int64_t>> rows;
+      std::vector<int64_t> lengths;
+      int64_t width = 1;
+      for (size_t i = 0; i < seqs_.size(); ++i) {
+        rows.push_back(row_[i] >= 0 ? seqs_[i] : std::vector<int64_t>{0});
+        lengths.push_back(int64_t(rows.back().size()));
+        width = std::max(width, lengths.back());
+      }
+      logits_ = last_logits(model_.forward(pad_rows(rows, width).to(dev_), torch::tensor(lengths, torch::kLong).to(dev_)),
+                            lengths);
+    }
+    for (int64_t i = 0; i < slots(); ++i)
+      if (row_[size_t(i)] < 0) logits_[i].zero_();
+    return logits_;
+  }
+
+  // Appends `tok` to slot i's answer; false when the answer is now at its token limit.
+  bool append(int64_t i, int64_t tok) {
+    seqs_[size_t(i)].push_back(tok);
+    return ++produced_[size_t(i)] < limit(row_[size_t(i)]);
+  }
+  int64_t limit(int64_t p) const {
+    return opt_.max_new_tokens_of.empty() ? opt_.max_new_tokens : opt_.max_new_tokens_of[size_t(p)];
+  }
+  void release(int64_t i) {
+    row_[size_t(i)] = -1;
+    states_[size_t(i)].done = true;  // allows every token: an empty row's draw stays valid
+  }
+
+  // One decoding step for the slots with fed[i] (their last token); the others keep
+  // their cache row as it is.
+  void decode(const std::vector<bool>& fed) {
+    if (!opt_.use_cache) return;
+    const int64_t b = slots();
+    auto feed = torch::zeros({b, 1}, torch::kLong);
+    std::vector<int64_t> counts(size_t(b), 0);
+    for (int64_t i = 0; i < b; ++i)
+      if (fed[size_t(i)]) feed[i][0] = seqs_[size_t(i)].back(), counts[size_t(i)] = 1;
+    logits_ = model_.forward_cached(feed.to(dev_), cache_, torch::tensor(counts, torch::kLong).to(dev_))
+                  .select(1, 0)
+                  .to(torch::kCPU, torch::kFloat32);
+  }
+
+ private:
+  LlamaModel& model_;
+  const std::vector<std::vector<int64_t>>& prompts_;
+  const TokenGenerationOptions& opt_;
+  const torch::Device dev_;
+  std::vector<int64_t> row_;                  // prompt index per slot, -1 = empty
+  std::vector<std::vector<int64_t>> seqs_;    // prompt + answer so far
+  std::vector<CodeGrammar::State> states_;
+  std::vector<int64_t> produced_;             // answer tokens so far
+  KvCache cache_;
+  torch::Tensor logits_;
+};
+
 }  // namespace
 
 std::vector<GeneratedTokens> generate_tokens(LlamaModel& model,
                                              const std::vector<std::vector<int64_t>>& prompts,
                                              const std::vector<uint64_t>& seeds,
                                              const TokenGenerationOptions& opt,
-                                             const CodeGrammar* grammar) {
-  const int64_t b = int64_t(prompts.size());
-  if (b == 0) return {};
+                                             const CodeGrammar* grammar, GenerationStats* stats) {
+  const int64_t n = int64_t(prompts.size());
+  if (n == 0) return {};
   if (seeds.size() != prompts.size()) throw internal_error("generate_tokens: one seed per prompt");
+  if (!opt.max_new_tokens_of.empty() && opt.max_new_tokens_of.size() != prompts.size())
+    throw internal_error("generate_tokens: max_new_tokens_of needs one limit per prompt");
+  int64_t capacity = 0;
+  for (size_t i = 0; i < prompts.size(); ++i) {
+    if (prompts[i].empty()) throw bad_input("empty prompt");
+    const int64_t limit = opt.max_new_tokens_of.empty() ? opt.max_new_tokens : opt.max_new_tokens_of[i];
+    if (limit < 1) throw bad_input("max_new_tokens must be >= 1").field("generate.max_new_tokens");
+    capacity = std::max<int64_t>(capacity, int64_t(prompts[i].size()) + limit);
+  }
   torch::NoGradGuard no_grad;
   std::vector<at::Generator> gens;
   for (uint64_t s : seeds) gens.push_back(at::make_generator<at::CPUGeneratorImpl>(s));
-  std::vector<std::vector<int64_t>> seqs = prompts;
-  std::vector<int64_t> lengths;
-  int64_t longest = 0;
-  for (const auto& p : prompts) {
-    if (p.empty()) throw bad_input("empty prompt");
-    lengths.push_back(int64_t(p.size()));
-    longest = std::max<int64_t>(longest, int64_t(p.size()));
-  }
-  const auto dev = model.device();
-  KvCache cache;
-  torch::Tensor logits;
-  if (opt.use_cache) {
-    cache = model.new_cache(b, longest + opt.max_new_tokens);
-    logits = last_logits(model.forward_cached(pad_rows(seqs, longest).to(dev), cache,
-                                              torch::tensor(lengths, torch::kLong).to(dev)), lengths);
-  } else {
-    logits = last_logits(model.forward(pad_rows(seqs, longest).to(dev),
-                                       torch::tensor(lengths, torch::kLong).to(dev)), lengths);
-  }
-  const int64_t vocab = logits.size(1);
-  std::vector<GeneratedTokens> out(static_cast<size_t>(b));
-  std::vector<CodeGrammar::State> states(static_cast<size_t>(b));
-  std::vector<bool> active(static_cast<size_t>(b), true);
-  for (int64_t step = 0; step < opt.max_new_tokens; ++step) {
-    // A finished row is fed nothing: its logits are undefined (NaN with no new key);
-    // give it a neutral row so sampling stays valid. Its draw is discarded.
-    for (int64_t i = 0; i < b; ++i)
-      if (!active[size_t(i)]) logits[i].zero_();
-    auto mask = grammar ? allowed_mask(*grammar, states, vocab) : torch::Tensor();
-    auto next = sample_next(logits, mask, opt.sampling, gens);
-    std::vector<int64_t> counts(static_cast<size_t>(b), 0);
-    bool any = false;
+  const at::Generator idle = at::make_generator<at::CPUGeneratorImpl>(0);
+
+  const int64_t b = opt.slots > 0 ? std::min(opt.slots, n) : n;
+  Batch batch(model, prompts, opt, b, capacity);
+  int64_t next = 0;
+  // Free slots take the next prompts: at once (continuous), or when all are free (static).
+  auto fill = [&] {
+    if (!opt.continuous && !batch.empty()) return;
+    std::vector<std::pair<int64_t, int64_t>> entries;
+    for (int64_t i = 0; i < b && next < n; ++i)
+      if (batch.prompt_of(i) < 0) entries.emplace_back(i, next++);
+    if (!entries.empty()) batch.admit(entries);
+  };
+  fill();
+  if (stats) *stats = {0, 0, b};
+
+  std::vector<GeneratedTokens> out(static_cast<size_t>(n));
+  while (!batch.empty()) {
+    torch::Tensor logits = batch.logits();
+    auto mask = grammar ? allowed_mask(*grammar, batch.states(), logits.size(1)) : torch::Tensor();
+    std::vector<at::Generator> row_gens;
+    for (int64_t i = 0; i < b; ++i) row_gens.push_back(batch.prompt_of(i) >= 0 ? gens[size_t(batch.prompt_of(i))] : idle);
+    auto drawn = sample_next(logits, mask, opt.sampling, row_gens);
+    std::vector<bool> fed(size_t(b), false);
     for (int64_t i = 0; i < b; ++i) {
-      if (!active[size_t(i)]) continue;
-      const int64_t tok = next[i].item<int64_t>();
-      if (grammar && !grammar->advance(states[size_t(i)], tok)) throw internal_error("grammar rejected a sampled token");
-      if (tok == opt.eos_id) { out[size_t(i)].ended = true; active[size_t(i)] = false; continue; }
-      out[size_t(i)].tokens.push_back(tok);
-      seqs[size_t(i)].push_back(tok);
-      lengths[size_t(i)] += 1;
-      counts[size_t(i)] = 1;
-      any = true;
+      const int64_t p = batch.prompt_of(i);
+      if (p < 0) continue;
+      const int64_t tok = drawn[i].item<int64_t>();
+      if (grammar && !grammar->advance(batch.states()[size_t(i)], tok))
+        throw internal_error("grammar rejected a sampled token");
+      if (stats) ++stats->row_steps;
+      if (tok == opt.eos_id) {
+        out[size_t(p)].ended = true;
+        batch.release(i);
+        continue;
+      }
+      out[size_t(p)].tokens.push_back(tok);
+      if (batch.append(i, tok)) fed[size_t(i)] = true;
+      else batch.release(i);
     }
-    if (!any || step + 1 == opt.max_new_tokens) break;
-    if (opt.use_cache) {
-      auto feed = torch::zeros({b, 1}, torch::kLong);
-      for (int64_t i = 0; i < b; ++i) feed[i][0] = seqs[size_t(i)].back();
-      logits = model.forward_cached(feed.to(dev), cache, torch::tensor(counts, torch::kLong).to(dev))
-                   .select(1, 0).to(torch::kCPU, torch::kFloat32);
-    } else {
-      int64_t w = *std::max_element(lengths.begin(), lengths.end());
-      logits = last_logits(model.forward(pad_rows(seqs, w).to(dev), torch::tensor(lengths, torch::kLong).to(dev)),
-                           lengths);
-    }
+    if (stats) ++stats->steps;
+    if (std::find(fed.begin(), fed.end(), true) != fed.end()) batch.decode(fed);
+    fill();
   }
   return out;
 }

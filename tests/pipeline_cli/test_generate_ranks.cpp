@@ -1,0 +1,60 @@
+// `generate` on 2 ranks makes the samples of 1 rank: the pipeline's --from-split mode
+// with generate.ranks 2 (the stage launches mpirun itself) against generate.ranks 1 —
+// the same index.json entries in the same order, the same answers and the same code
+// files (rank 0 makes only its own share, so every second sample is rank 1's); and a --text prompt on 2 ranks (one rank has no
+// prompt) still makes its sample.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/json.h"
+#include "tests/pipeline_cli/cli_test_util.h"
+
+namespace mg {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(GenerateRanks, TwoRanksMakeTheSamplesOfOne) {
+  test::TempDir dir("granks");
+  const std::string work = dir / "run", cfg = dir / "gen.yaml";
+  test::write_tiny_lm_config(cfg, work, "t2m, init, last, key",
+                             "steps: 8, global_batch: 4, micro_batch: 2, warmup_steps: 2, val_every: 0, log_every: 4");
+  write_file_atomically(cfg, read_file(cfg) + "generate: {samples_per_task: 3, render: false, temperature: 1.0,"
+                                              " batch_size: 4}\n");
+  auto r = test::run_command(test::motiongpt_bin() + " pipeline run " + cfg + " --to generate 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_command(test::motiongpt_bin() + " generate " + cfg +
+                        " --from-split --set generate.ranks=2 --set generate.output=two 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("launching 2 ranks"), std::string::npos) << r.output;
+
+  const Json one = Json::parse(read_file(work + "/generate/index.json"));
+  const Json two = Json::parse(read_file(work + "/two/index.json"));
+  ASSERT_EQ(one.size(), 12u);
+  ASSERT_EQ(two.size(), one.size());
+  for (size_t i = 0; i < one.size(); ++i) {
+    const Json& a = one.as_array()[i];
+    const Json& b = two.as_array()[i];
+    const std::string name = a.at("name").as_string();
+    EXPECT_EQ(b.at("name").as_string(), name);
+    for (const char* k : {"task", "text"}) EXPECT_EQ(b.at(k).as_string(), a.at(k).as_string()) << name << k;
+    EXPECT_EQ(b.at("parsed").as_bool(), a.at("parsed").as_bool()) << name;
+    EXPECT_EQ(b.at("codes").as_int(), a.at("codes").as_int()) << name;
+    EXPECT_EQ(b.at("dir").as_string(), work + "/two/" + name);
+    const Json sa = Json::parse(read_file(a.at("dir").as_string() + "/sample.json"));
+    const Json sb = Json::parse(read_file(b.at("dir").as_string() + "/sample.json"));
+    EXPECT_EQ(sb.at("answer").as_string(), sa.at("answer").as_string()) << name;
+    if (a.at("codes").as_int() > 0)
+      EXPECT_EQ(read_file(b.at("dir").as_string() + "/codes.npy"), read_file(a.at("dir").as_string() + "/codes.npy"))
+          << name;
+  }
+
+  r = test::run_command(test::motiongpt_bin() + " generate " + cfg +
+                        " --text 'a person walks.' --name walk --set generate.ranks=2 --set generate.output=text 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(work + "/text/walk/sample.json")) << r.output;
+}
+
+}  // namespace
+}  // namespace mg
