@@ -140,15 +140,16 @@ void write_motions(const std::string& path, const MotionsFile& m) {
   });
 }
 
-MotionsFile read_motions(const std::string& path) {
-  H5File f = H5File::open(path);
+namespace {
+
+// Everything but /features.
+MotionsFile read_index(const H5File& f) {
   MotionsFile m;
   read_header(f, m);
   m.ids = f.read_strings("/ids");
   const int64_t n = m.clips(), d = m.feature_dim;
   m.offsets = f.read_1d<int64_t>("/offsets", n + 1, "ids+1");
   check_offsets(f, m);
-  m.features = f.read_2d<float>("/features", m.offsets.back(), d, nullptr, "offsets[N]");
   m.mean = f.read_1d<float>("/mean", d, "feature_dim");
   m.std = f.read_1d<float>("/std", d, "feature_dim");
   m.mean_dataset = f.read_1d<float>("/mean_dataset", d, "feature_dim");
@@ -164,6 +165,45 @@ MotionsFile read_motions(const std::string& path) {
     if (!m.splits.count(name)) throw f.error("/splits/" + name, "missing dataset");
   return m;
 }
+
+void check_features_shape(const H5File& f, const MotionsFile& m) {
+  const std::vector<int64_t> shape = f.shape("/features");
+  if (shape.size() != 2 || shape[0] != m.offsets.back() || shape[1] != m.feature_dim)
+    throw f.error("/features", "expected (" + std::to_string(m.offsets.back()) + ", " +
+                                   std::to_string(m.feature_dim) + ") = (offsets[N], feature_dim)");
+}
+
+}  // namespace
+
+MotionsFile read_motions(const std::string& path) {
+  H5File f = H5File::open(path);
+  MotionsFile m = read_index(f);
+  m.features = f.read_2d<float>("/features", m.offsets.back(), m.feature_dim, nullptr, "offsets[N]");
+  return m;
+}
+
+MotionsFile read_motions_index(const std::string& path) {
+  H5File f = H5File::open(path);
+  MotionsFile m = read_index(f);
+  check_features_shape(f, m);
+  return m;
+}
+
+MotionRowsReader::MotionRowsReader(const std::string& path, const MotionsFile& index)
+    : file_(std::make_unique<H5File>(H5File::open(path))), index_(index) {
+  check_features_shape(*file_, index);
+}
+
+MotionRowsReader::~MotionRowsReader() = default;
+
+std::vector<float> MotionRowsReader::rows(int64_t clip, int64_t start, int64_t count) const {
+  if (clip < 0 || clip >= index_.clips() || start < 0 || count < 0 || start + count > index_.rows(clip))
+    throw internal_error("MotionRowsReader: rows [" + std::to_string(start) + ", +" + std::to_string(count) +
+                         ") of clip " + std::to_string(clip) + " are outside it");
+  return file_->read_rows<float>("/features", index_.offsets[size_t(clip)] + start, count);
+}
+
+std::vector<float> MotionRowsReader::clip(int64_t c) const { return rows(c, 0, index_.rows(c)); }
 
 MotionClip read_motion_clip(const std::string& path, const std::string& id) {
   H5File f = H5File::open(path);

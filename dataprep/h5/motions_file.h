@@ -17,6 +17,7 @@
 //   /splits/train, /splits/val, /splits/test   int32 indices into /ids
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,27 @@ void write_motions(const std::string& path, const MotionsFile& m);
 // Reads and validates (format, version, shapes, offsets monotone, indices in range);
 // throws mg::Error (BadInput) naming the file and the dataset on any problem.
 MotionsFile read_motions(const std::string& path);
+// The same without /features (left empty): ids, offsets, statistics, captions, splits —
+// megabytes at HumanML3D size where the features are gigabytes. For the readers that
+// need the statistics or the captions, or a few clips' rows (MotionRowsReader).
+MotionsFile read_motions_index(const std::string& path);
+
+// Feature rows of single clips, read from the open file as asked (tokenize, the
+// evaluation's items): memory holds those rows, not the file's.
+class H5File;
+class MotionRowsReader {
+ public:
+  // Opens `path`; /features must be (offsets[N], D) of `index` (read_motions_index of it).
+  MotionRowsReader(const std::string& path, const MotionsFile& index);
+  ~MotionRowsReader();
+  // Rows [start, start + count) of clip `clip`, (count, D) float32.
+  std::vector<float> rows(int64_t clip, int64_t start, int64_t count) const;
+  std::vector<float> clip(int64_t clip) const;
+
+ private:
+  std::unique_ptr<H5File> file_;
+  const MotionsFile& index_;
+};
 
 // One clip, read without loading the other clips' features (for `export`, generation
 // and evaluation tools). Header attributes are checked as read_motions does.

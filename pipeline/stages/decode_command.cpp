@@ -77,7 +77,7 @@ Stage make_decode_command() {
       mean = read_npy_f32(a.get("mean"));
       std = read_npy_f32(a.get("std"));
     } else {
-      MotionsFile m = read_motions(c.in_work_dir(c.data.output));
+      const MotionsFile m = read_motions_index(c.in_work_dir(c.data.output));
       mean = m.mean;
       std = m.std;
     }

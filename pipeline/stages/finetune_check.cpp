@@ -44,9 +44,9 @@ GenerationCheck make_generation_check(const Config& c) {
       s.opts.mm_texts = 0;
       s.opts.report_samples = 0;
       s.instruct = c.instruct;
-      const MotionsFile motions = read_motions(c.in_work_dir(c.data.output));
-      s.items = select_eval_items(motions, read_codes(c.in_work_dir(c.tokenize.output)), s.opts,
-                                  c.in_work_dir(c.tokenize.output));
+      const MotionsFile motions = read_motions_index(c.in_work_dir(c.data.output));
+      s.items = select_eval_items(motions, MotionRowsReader(c.in_work_dir(c.data.output), motions),
+                                  read_codes(c.in_work_dir(c.tokenize.output)), s.opts, c.in_work_dir(c.tokenize.output));
       if (!c.evaluate.evaluator.empty())
         s.evaluator = std::make_unique<TextMotionEvaluator>(evaluator_files(c.in_work_dir(c.evaluate.evaluator)),
                                                             motions.feature_dim, resolve_device(c.run.device));

@@ -14,7 +14,7 @@ GenerateJob make_generate_job(const Config& c) {
   job.adapter = inputs[1];
   job.vqvae_weights = inputs[2];
   job.vqvae = c.vqvae.model;
-  const MotionsFile m = read_motions(c.in_work_dir(c.data.output));
+  const MotionsFile m = read_motions_index(c.in_work_dir(c.data.output));  // statistics only
   job.mean = m.mean;
   job.std = m.std;
   job.skeleton = m.joints == 21 ? "kit" : "humanml3d";

@@ -1,5 +1,6 @@
 // motions.h5: round trip, the checks of read_motions (format, version, shapes, indices),
-// atomic writing, and the documented layout as h5py and h5dump see it.
+// the index reader and the per-clip row reader, atomic writing, and the documented
+// layout as h5py and h5dump see it.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -156,6 +157,46 @@ TEST(MotionsFile, ReadRejectsDamagedFiles) {
          "motions.h5: /captions/motion: row 2: index 2 outside [0, ids = 2)");
   expect(damaged(dir, [](H5File& f, MotionsFile& m) { write_all(f, m, "/splits/test"); }),
          "motions.h5: /splits/test: missing dataset");
+}
+
+// The index is read_motions without the features; the row reader gives each clip's rows
+// as read_motions has them, and refuses rows outside a clip; a /features of another
+// shape is refused by both, naming it.
+TEST(MotionsFile, IndexAndRowReaderAgreeWithTheWholeRead) {
+  test::TempDir dir("motions");
+  write_motions(dir / "motions.h5", small_file());
+  const MotionsFile whole = read_motions(dir / "motions.h5");
+  const MotionsFile index = read_motions_index(dir / "motions.h5");
+  EXPECT_TRUE(index.features.empty());
+  EXPECT_EQ(index.ids, whole.ids);
+  EXPECT_EQ(index.offsets, whole.offsets);
+  EXPECT_EQ(index.mean, whole.mean);
+  EXPECT_EQ(index.std, whole.std);
+  EXPECT_EQ(index.caption_text, whole.caption_text);
+  EXPECT_EQ(index.splits, whole.splits);
+  const MotionRowsReader rows(dir / "motions.h5", index);
+  for (int64_t c = 0; c < whole.clips(); ++c) {
+    const float* f = whole.clip_features(c);
+    EXPECT_EQ(rows.clip(c), std::vector<float>(f, f + whole.rows(c) * 263)) << c;
+  }
+  EXPECT_EQ(rows.rows(0, 1, 2), std::vector<float>(whole.clip_features(0) + 263, whole.clip_features(0) + 3 * 263));
+  EXPECT_THROW(rows.rows(1, 1, 2), Error);  // clip 1 has 2 rows
+  EXPECT_THROW(rows.clip(2), Error);
+
+  const std::string bad = damaged(dir, [](H5File& f, MotionsFile& m) {
+    write_all(f, m, "/features");
+    f.write("/features", std::vector<float>(4 * 263), {4, 263});
+  });
+  for (int reader = 0; reader < 2; ++reader) {
+    try {
+      if (reader == 0) read_motions_index(bad);
+      else MotionRowsReader(bad, index);
+      ADD_FAILURE() << "accepted 4 feature rows for offsets[N] = 5";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.exit_code(), 2);
+      EXPECT_NE(std::string(e.what()).find("motions.h5: /features: expected (5, 263)"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // The documented layout, read by h5py (an independent reader) and listed by h5dump.

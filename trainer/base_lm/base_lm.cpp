@@ -36,7 +36,7 @@ BaseLmReport create_base_lm(const std::string& dir, const BaseLmInputs& inputs, 
   make_dirs(dir);
   BaseLmReport r;
   if (o.pretrain_steps > 0) {
-    const PretrainCorpus corpus(read_motions(inputs.motions), read_codes(inputs.codes), inputs.codes, seed);
+    const PretrainCorpus corpus(read_motions_index(inputs.motions), read_codes(inputs.codes), inputs.codes, seed);
     LlamaModel model(c, random_llama_weights(c, seed), torch::kFloat32, "random base");
     const PretrainReport p = pretrain_base(model, corpus, tok, o);
     spdlog::info("base-lm: pretrained {} steps in {:.0f} s, loss {:.3f} -> {:.3f}", p.steps, p.seconds, p.first_loss,

@@ -346,9 +346,9 @@ EvaluateReport run_evaluate(const EvaluateJob& job, Communicator& comm) {
   std::unique_ptr<MotionGenerator> generator;
   std::unique_ptr<TextMotionEvaluator> evaluator;
   run_agreed(comm, [&] {
-    const MotionsFile motions = read_motions(job.motions_path);
+    const MotionsFile motions = read_motions_index(job.motions_path);
     const CodesFile codes = read_codes(job.codes_path);
-    in.items = select_eval_items(motions, codes, job.opts, job.codes_path);
+    in.items = select_eval_items(motions, MotionRowsReader(job.motions_path, motions), codes, job.opts, job.codes_path);
     generator = std::make_unique<MotionGenerator>(job.generate);
     if (!job.opts.evaluator.empty())
       evaluator = std::make_unique<TextMotionEvaluator>(evaluator_files(job.opts.evaluator), motions.feature_dim,

@@ -5,8 +5,9 @@
 
 namespace mg {
 
-std::vector<EvalItem> select_eval_items(const MotionsFile& motions, const CodesFile& codes,
-                                        const EvaluateOptions& opts, const std::string& codes_path) {
+std::vector<EvalItem> select_eval_items(const MotionsFile& motions, const MotionRowsReader& rows,
+                                        const CodesFile& codes, const EvaluateOptions& opts,
+                                        const std::string& codes_path) {
   auto split = codes.splits.find(opts.split);
   if (split == codes.splits.end() || split->second.empty())
     throw bad_input("split '" + opts.split + "' is missing or empty").file(codes_path).field("/splits");
@@ -34,8 +35,7 @@ std::vector<EvalItem> select_eval_items(const MotionsFile& motions, const CodesF
       it.codes.push_back(codes.codes[size_t(k)]);
     it.frames = int64_t(it.codes.size()) * codes.downsample;
     if (it.codes.empty() || it.frames > motions.rows(it.motion)) continue;
-    const float* f = motions.clip_features(it.motion);
-    it.raw.assign(f, f + it.frames * dim);
+    it.raw = rows.rows(it.motion, 0, it.frames);
     it.features = it.raw;
     normalize_rows(it.features.data(), it.frames, dim, motions.mean, motions.std);
     items.push_back(std::move(it));

@@ -25,8 +25,11 @@ struct EvalItem {
   int64_t frames = 0;                          // 4L
 };
 
-// mg::Error (BadInput) when the split is missing or empty, or a motion has no caption.
-std::vector<EvalItem> select_eval_items(const MotionsFile& motions, const CodesFile& codes,
-                                        const EvaluateOptions& opts, const std::string& codes_path);
+// `motions` is motions.h5's index (read_motions_index); only the chosen items' rows are
+// read, through `rows`. mg::Error (BadInput) when the split is missing or empty, or a
+// motion has no caption.
+std::vector<EvalItem> select_eval_items(const MotionsFile& motions, const MotionRowsReader& rows,
+                                        const CodesFile& codes, const EvaluateOptions& opts,
+                                        const std::string& codes_path);
 
 }  // namespace mg

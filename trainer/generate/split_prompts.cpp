@@ -11,7 +11,7 @@ namespace mg {
 std::vector<PromptSpec> split_prompts(const std::string& motions_path, const std::string& codes_path,
                                       const GenerateOptions& opts, const InstructOptions& instruct,
                                       uint64_t seed) {
-  const MotionsFile m = read_motions(motions_path);
+  const MotionsFile m = read_motions_index(motions_path);  // captions only
   const CodesFile codes = read_codes(codes_path);
   auto split = codes.splits.find(opts.split);
   if (split == codes.splits.end() || split->second.empty())

@@ -49,9 +49,10 @@ std::vector<Window> plan_windows(const MotionsFile& m, const TokenizeJob& job, i
 }
 
 // Encodes windows of equal length together (no padding, so batching cannot change a
-// code); `codes[i]` receives window i's codes.
-void encode_all(Vqvae& model, const MotionsFile& m, const std::vector<Window>& w, int batch_frames,
-                const torch::Device& dev, std::vector<std::vector<int16_t>>& codes) {
+// code); `codes[i]` receives window i's codes. Each window's rows are read from the file
+// as its batch is built: memory holds one batch, not the dataset.
+void encode_all(Vqvae& model, const MotionsFile& m, const MotionRowsReader& rows, const std::vector<Window>& w,
+                int batch_frames, const torch::Device& dev, std::vector<std::vector<int16_t>>& codes) {
   const int dim = m.feature_dim;
   std::vector<size_t> order(w.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -68,8 +69,8 @@ void encode_all(Vqvae& model, const MotionsFile& m, const std::vector<Window>& w
     float* dst = x.data_ptr<float>();
     for (size_t k = i; k < j; ++k) {
       const Window& win = w[order[k]];
-      const float* src = m.clip_features(win.clip) + win.start * dim;
-      std::copy(src, src + frames * dim, dst + (k - i) * frames * dim);
+      const std::vector<float> src = rows.rows(win.clip, win.start, frames);
+      std::copy(src.begin(), src.end(), dst + (k - i) * frames * dim);
     }
     normalize_rows(dst, int64_t(j - i) * frames, dim, m.mean, m.std);
     auto c = model->encode(x.to(dev)).to(torch::kCPU).contiguous();  // (N, L)
@@ -119,7 +120,7 @@ void check_dims(const Vqvae& model, const MotionsFile& m, const std::string& mot
 TokenizeReport run_tokenize(const TokenizeJob& job) {
   set_compute_threads(threads_per_process(job.threads, 1));
   const torch::Device dev = resolve_device(job.device);
-  MotionsFile m = read_motions(job.motions_path);
+  const MotionsFile m = read_motions_index(job.motions_path);
   check_stats(m.mean, m.std, m.feature_dim, job.motions_path);
   Vqvae model = load_vqvae(job.weights_path, job.model, dev);
   check_dims(model, m, job.motions_path, job.weights_path);
@@ -131,7 +132,8 @@ TokenizeReport run_tokenize(const TokenizeJob& job) {
   if (r.skipped > 0) spdlog::warn("tokenize: {} clips shorter than {} frames skipped", r.skipped, ds);
   std::vector<std::vector<int16_t>> codes;
   auto t0 = std::chrono::steady_clock::now();
-  encode_all(model, m, windows, std::max(job.opts.batch_frames, 1), dev, codes);
+  encode_all(model, m, MotionRowsReader(job.motions_path, m), windows, std::max(job.opts.batch_frames, 1), dev,
+             codes);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   CodesFile out = assemble(m, windows, codes);
