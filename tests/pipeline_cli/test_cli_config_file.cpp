@@ -1,6 +1,7 @@
 // The config FILE of a command: a positional FILE means exactly --config FILE for every
 // command that takes a config; a second or conflicting file, an extra argument, or a
-// config given to a command that takes none is refused (exit 2) naming them.
+// config given to a command that takes none is refused (exit 2) naming them; every
+// shipped config loads.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -52,6 +53,18 @@ TEST_F(CliConfigFile, ConfigShowPrintsThePositionalFile) {
   }
   auto same = cli("config-show " + kit + " --config " + kit + " --section data");
   EXPECT_EQ(same.exit_code, 0) << "the same file twice is one file\n" << same.output;
+}
+
+// Every config the project ships loads: its keys exist and their values pass the checks.
+TEST_F(CliConfigFile, EveryShippedConfigLoads) {
+  int found = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() + "/configs")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++found;
+    const auto r = cli("config show " + e.path().string());
+    EXPECT_EQ(r.exit_code, 0) << e.path() << "\n" << r.output;
+  }
+  EXPECT_GE(found, 4);  // demo, humanml3d, kit, dryrun_humanml3d
 }
 
 TEST_F(CliConfigFile, TwoConfigFilesAreRefusedNamingBoth) {
