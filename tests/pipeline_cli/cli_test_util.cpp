@@ -36,6 +36,13 @@ void write_tiny_lm_config(const std::string& path, const std::string& work, cons
       "finetune: {" + finetune + "}\n");
 }
 
+CommandResult make_tiny_trained_run(const std::string& cfg, const std::string& work, const std::string& extra) {
+  write_tiny_lm_config(cfg, work, "t2m, init, last, key",
+                       "steps: 8, global_batch: 4, micro_batch: 2, warmup_steps: 2, val_every: 0, log_every: 4");
+  write_file_atomically(cfg, read_file(cfg) + extra);
+  return run_command(motiongpt_bin() + " pipeline run " + cfg + " --to generate 2>&1");
+}
+
 bool has_dated_log_line(const std::string& text) {
   static const std::regex dated(R"(^\d{4}-\d{2}-\d{2} \d{2}:\d{2}:\d{2}\.\d{3} [TDIWE] )");
   std::istringstream in(text);

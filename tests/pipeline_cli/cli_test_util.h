@@ -23,6 +23,11 @@ std::string write_tiny_config(const std::string& dir, const std::string& name, c
 void write_tiny_lm_config(const std::string& path, const std::string& work, const std::string& tasks,
                           const std::string& finetune);
 
+// A tiny trained run: write_tiny_lm_config at `cfg` (work dir `work`, the four tasks, 8
+// fine-tuning steps) with the sections `extra` appended, then `pipeline run --to
+// generate`. Returns that command's result.
+CommandResult make_tiny_trained_run(const std::string& cfg, const std::string& work, const std::string& extra);
+
 // True when `text` has a line starting with a log timestamp "YYYY-MM-DD HH:MM:SS.mmm".
 bool has_dated_log_line(const std::string& text);
 

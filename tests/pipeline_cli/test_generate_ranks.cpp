@@ -18,11 +18,8 @@ namespace fs = std::filesystem;
 TEST(GenerateRanks, TwoRanksMakeTheSamplesOfOne) {
   test::TempDir dir("granks");
   const std::string work = dir / "run", cfg = dir / "gen.yaml";
-  test::write_tiny_lm_config(cfg, work, "t2m, init, last, key",
-                             "steps: 8, global_batch: 4, micro_batch: 2, warmup_steps: 2, val_every: 0, log_every: 4");
-  write_file_atomically(cfg, read_file(cfg) + "generate: {samples_per_task: 3, render: false, temperature: 1.0,"
-                                              " batch_size: 4}\n");
-  auto r = test::run_command(test::motiongpt_bin() + " pipeline run " + cfg + " --to generate 2>&1");
+  auto r = test::make_tiny_trained_run(cfg, work, "generate: {samples_per_task: 3, render: false, temperature: 1.0,"
+                                                  " batch_size: 4}\n");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = test::run_command(test::motiongpt_bin() + " generate " + cfg +
                         " --from-split --set generate.ranks=2 --set generate.output=two 2>&1");

@@ -49,11 +49,8 @@ TEST(PipelineStop, SigtermStopsThePipelineAndTheSameCommandResumes) {
 TEST(PipelineStop, SigtermStopsEvaluateOnTwoRanksAndTheSameCommandContinuesToTheSameReport) {
   test::TempDir dir("estop");
   const std::string work = dir / "run", cfg = dir / "eval.yaml";
-  test::write_tiny_lm_config(cfg, work, "t2m, init, last, key",
-                             "steps: 8, global_batch: 4, micro_batch: 2, warmup_steps: 2, val_every: 0, log_every: 4");
-  write_file_atomically(cfg, read_file(cfg) + "generate: {samples_per_task: 1, render: false, bvh: false}\n"
-                                              "evaluate: {ranks: 2, repeats: 40, tasks: [init, last, key]}\n");
-  auto r = test::run_command(test::motiongpt_bin() + " pipeline run " + cfg + " --to generate 2>&1");
+  auto r = test::make_tiny_trained_run(cfg, work, "generate: {samples_per_task: 1, render: false, bvh: false}\n"
+                                                  "evaluate: {ranks: 2, repeats: 40, tasks: [init, last, key]}\n");
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   const std::string eval = test::motiongpt_bin() + " evaluate " + cfg;
