@@ -128,20 +128,6 @@ void read_captions(const H5File& f, MotionsFile& m) {
   check_indices(f, "/captions/motion", m.caption_motion, m.clips());
 }
 
-}  // namespace
-
-void write_motions(const std::string& path, const MotionsFile& m) {
-  check_consistent(m);
-  const std::string display = file_name_of(path);
-  write_atomically(path, [&](const std::string& tmp) {
-    H5File f = H5File::create(tmp, display);
-    write_body(f, m);
-    f.close();
-  });
-}
-
-namespace {
-
 // Everything but /features.
 MotionsFile read_index(const H5File& f) {
   MotionsFile m;
@@ -174,6 +160,16 @@ void check_features_shape(const H5File& f, const MotionsFile& m) {
 }
 
 }  // namespace
+
+void write_motions(const std::string& path, const MotionsFile& m) {
+  check_consistent(m);
+  const std::string display = file_name_of(path);
+  write_atomically(path, [&](const std::string& tmp) {
+    H5File f = H5File::create(tmp, display);
+    write_body(f, m);
+    f.close();
+  });
+}
 
 MotionsFile read_motions(const std::string& path) {
   H5File f = H5File::open(path);
