@@ -58,7 +58,7 @@ instruct:
   tokenizer_code_pieces: true  # one piece per code: copying a condition is copying a token
   tasks: [t2m, init, last, key]
   reversed_tasks: [last]     # last answers run from the last code back: the small model then
-                             # copies the condition first, as for init (docs/method.md#answer-order)
+                             # copies the condition first, as for init (docs/method.md#answer-layouts)
   captions: one_per_task
 
 base_lm:

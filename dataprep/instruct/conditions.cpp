@@ -20,29 +20,41 @@ std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max
   return pos;
 }
 
-std::vector<int16_t> choose_condition(TaskKind task, const int16_t* codes, size_t length,
-                                      const InstructOptions& o, SplitMix64& rng) {
-  if (length == 0) throw internal_error("choose_condition: empty code sequence");
+std::vector<size_t> condition_positions(TaskKind task, size_t length, const InstructOptions& o,
+                                        SplitMix64& rng) {
+  if (length == 0) throw internal_error("condition_positions: empty code sequence");
   const size_t first = std::min(length, size_t(o.init_codes));
   const size_t last = std::min(length, size_t(o.last_codes));
-  std::vector<int16_t> c;
+  std::vector<size_t> pos;
+  auto run = [&pos](size_t begin, size_t end) {
+    for (size_t p = begin; p < end; ++p) pos.push_back(p);
+  };
   switch (task) {
     case TaskKind::T2M:
       break;
     case TaskKind::Init:
-      c.assign(codes, codes + first);
+      run(0, first);
       break;
     case TaskKind::Last:
-      c.assign(codes + length - last, codes + length);
+      run(length - last, length);
       break;
     case TaskKind::Key:
-      for (size_t p : sample_key_positions(length, o.key_min, o.key_max, rng)) c.push_back(codes[p]);
+      pos = sample_key_positions(length, o.key_min, o.key_max, rng);
       break;
     case TaskKind::Inbetween:
-      c.assign(codes, codes + first);
-      c.insert(c.end(), codes + length - last, codes + length);
+      // The first and last runs may overlap in a short sequence: the condition lists
+      // both, as the prompt does.
+      run(0, first);
+      run(length - last, length);
       break;
   }
+  return pos;
+}
+
+std::vector<int16_t> choose_condition(TaskKind task, const int16_t* codes, size_t length,
+                                      const InstructOptions& o, SplitMix64& rng) {
+  std::vector<int16_t> c;
+  for (size_t p : condition_positions(task, length, o, rng)) c.push_back(codes[p]);
   return c;
 }
 

@@ -20,6 +20,11 @@ namespace mg {
 // Sorted positions of the key codes of a sequence of `length` codes (length > 0).
 std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max, SplitMix64& rng);
 
+// Where the condition codes of `task` sit in a sequence of `length` codes (length > 0),
+// in the order the prompt lists them. Only key draws from `rng`.
+std::vector<size_t> condition_positions(TaskKind task, size_t length, const InstructOptions& options,
+                                        SplitMix64& rng);
+
 // The condition codes of `task` for codes[0..length), length > 0. Only key draws from
 // `rng`.
 std::vector<int16_t> choose_condition(TaskKind task, const int16_t* codes, size_t length,

@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "dataprep/h5/instructions_file.h"
+#include "dataprep/instruct/answer_layout.h"
 #include "dataprep/instruct/instruct_inputs.h"
 #include "dataprep/instruct/instruction_builder.h"
 #include "dataprep/tokenizer/tokenizer.h"
@@ -23,6 +24,8 @@ TokenizerTrainOptions demo_tokenizer_options(const InstructOptions& o, int64_t c
   t.vocab_size = o.tokenizer_vocab_size;
   if (o.tokenizer_code_pieces)
     for (int64_t c = 0; c < codebook_size; ++c) t.whole_pieces.push_back(std::to_string(c));
+  // keys_first answers separate their runs with ';', which the captions may never show.
+  if (AnswerLayouts(o).any_keys_first()) t.whole_pieces.push_back(";");
   return t;
 }
 

@@ -29,10 +29,14 @@ struct InstructOptions {
   // initial + last codes, off unless listed).
   std::vector<std::string> tasks = {"t2m", "init", "last", "key"};
   // Tasks whose answers list the codes from the last to the first (ours, none in the
-  // reference; docs/method.md#answer-order): the model then starts a `last` answer with
+  // reference; docs/method.md#answer-layouts): the model then starts a `last` answer with
   // its condition, as it starts an `init` one. generate and evaluate turn such answers
   // back into time order, so the same setting must reach every stage (it is one config).
   std::vector<std::string> reversed_tasks;
+  // How a key answer lists its codes (docs/method.md#answer-layouts): in_place (the
+  // reference: the motion in time order, the keys where they fall) | keys_first (ours:
+  // the key codes first, then the runs of codes around them, separated by ';').
+  std::string key_answer = "in_place";
   // Groups written. test is for evaluation prompts only (the reference never trains on
   // it); codes.h5 must hold every listed split, and none may come out empty.
   std::vector<std::string> splits = {"train", "val"};

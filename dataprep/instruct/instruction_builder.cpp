@@ -61,7 +61,7 @@ InstructionBuilder::InstructionBuilder(const CodesFile& codes, const MotionCapti
                                        const InstructOptions& options, uint64_t seed)
     : codes_(codes), captions_(captions), pairing_(pairing), tokenizer_(tokenizer),
       options_(options), tasks_(parse_task_list(options.tasks)),
-      reversed_(parse_reversed_tasks(options.reversed_tasks)), seed_(seed) {}
+      layouts_(options), seed_(seed) {}
 
 std::vector<ExamplePlan> InstructionBuilder::plan(const std::string& split, SplitStats& stats) const {
   auto it = codes_.splits.find(split);
@@ -94,9 +94,11 @@ RenderedExample InstructionBuilder::render(const ExamplePlan& p) const {
   const size_t length = size_t(p.slice.end - p.slice.begin);
   SplitMix64 rng(seed_, {uint64_t(Draw::Condition), uint64_t(p.sequence),
                          uint64_t(p.slice.caption), uint64_t(p.task)});
-  std::vector<int16_t> condition = choose_condition(p.task, c, length, options_, rng);
-  const bool reversed = std::find(reversed_.begin(), reversed_.end(), p.task) != reversed_.end();
-  return render_example(p.task, captions_.text[size_t(p.slice.caption)], condition, c, length, reversed);
+  const std::vector<size_t> positions = condition_positions(p.task, length, options_, rng);
+  std::vector<int16_t> condition;
+  for (size_t i : positions) condition.push_back(c[i]);
+  return render_example(p.task, captions_.text[size_t(p.slice.caption)], condition, c, length,
+                        layouts_.of(p.task), positions);
 }
 
 void InstructionBuilder::build_range(const std::vector<ExamplePlan>& plans, size_t begin,

@@ -10,6 +10,7 @@
 
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/instructions_file.h"
+#include "dataprep/instruct/answer_layout.h"
 #include "dataprep/instruct/caption_pairing.h"
 #include "dataprep/instruct/example_tokens.h"
 #include "dataprep/instruct/instruct_options.h"
@@ -67,7 +68,7 @@ class InstructionBuilder {
   const Tokenizer& tokenizer_;
   const InstructOptions& options_;
   std::vector<TaskKind> tasks_;
-  std::vector<TaskKind> reversed_;
+  AnswerLayouts layouts_;
   uint64_t seed_;
 };
 

@@ -1,7 +1,5 @@
 #include "dataprep/instruct/prompt_template.h"
 
-#include <algorithm>
-
 #include "core/error.h"
 
 namespace mg {
@@ -53,10 +51,10 @@ std::string render_prompt(const std::string& instruction, const std::string& inp
 
 RenderedExample render_example(TaskKind task, const std::string& caption,
                                const std::vector<int16_t>& condition,
-                               const int16_t* codes, size_t count, bool reversed) {
-  std::vector<int16_t> order(codes, codes + count);
-  if (reversed) std::reverse(order.begin(), order.end());
-  return {render_prompt(task_instruction(task), task_input(task, caption, condition)), format_codes(order)};
+                               const int16_t* codes, size_t count, AnswerLayout layout,
+                               const std::vector<size_t>& keys) {
+  return {render_prompt(task_instruction(task), task_input(task, caption, condition)),
+          format_answer(codes, count, layout, keys)};
 }
 
 }  // namespace mg

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dataprep/h5/instructions_file.h"
+#include "dataprep/instruct/answer_layout.h"
 
 namespace mg {
 
@@ -33,13 +34,15 @@ std::string task_input(TaskKind task, const std::string& caption,
 std::string render_prompt(const std::string& instruction, const std::string& input);
 
 // Prompt and answer of one example; the training text is prompt + answer. The answer
-// lists codes[0..count) in time order, or from the last to the first when `reversed`
-// (instruct.reversed_tasks, docs/method.md#answer-order).
+// lists codes[0..count) in `layout` (docs/method.md#answer-layouts); `keys` are the
+// condition's positions, which KeysFirst needs.
 struct RenderedExample {
   std::string prompt, answer;
 };
 RenderedExample render_example(TaskKind task, const std::string& caption,
                                const std::vector<int16_t>& condition,
-                               const int16_t* codes, size_t count, bool reversed = false);
+                               const int16_t* codes, size_t count,
+                               AnswerLayout layout = AnswerLayout::Time,
+                               const std::vector<size_t>& keys = {});
 
 }  // namespace mg

@@ -1,3 +1,4 @@
+#include "dataprep/instruct/answer_layout.h"
 #include "dataprep/instruct/instruction_builder.h"
 #include "pipeline/config/bindings.h"
 
@@ -13,6 +14,7 @@ void bind(Binder& b, InstructOptions& o) {
   b.field("tokenizer_code_pieces", o.tokenizer_code_pieces);
   b.field("tasks", o.tasks);
   b.field("reversed_tasks", o.reversed_tasks);
+  b.field("key_answer", o.key_answer).one_of({"in_place", "keys_first"});
   b.field("splits", o.splits);
   b.field("captions", o.captions).one_of({"one", "one_per_task", "all"});
   b.field("spans", o.spans).one_of({"honour", "ignore"});
@@ -30,7 +32,7 @@ void bind(Binder& b, InstructOptions& o) {
     throw e.field(b.path_of("tasks"));
   }
   try {
-    parse_reversed_tasks(o.reversed_tasks);
+    AnswerLayouts{o};  // the reversed tasks, and their agreement with key_answer
   } catch (Error& e) {
     throw e.field(b.path_of("reversed_tasks"));
   }

@@ -1,7 +1,7 @@
 #include "pipeline/stages/generate_setup.h"
 
 #include "dataprep/h5/motions_file.h"
-#include "dataprep/instruct/instruction_builder.h"
+#include "dataprep/instruct/answer_layout.h"
 
 namespace mg {
 
@@ -20,7 +20,7 @@ GenerateJob make_generate_job(const Config& c) {
   job.skeleton = m.joints == 21 ? "kit" : "humanml3d";
   job.fps = m.fps;
   job.opts = c.generate;
-  job.reversed_tasks = parse_reversed_tasks(c.instruct.reversed_tasks);
+  job.layouts = AnswerLayouts(c.instruct);
   job.seed = uint64_t(c.generate.seed > 0 ? c.generate.seed : c.run.seed);
   job.device = c.run.device;
   job.output_dir = c.in_work_dir(c.generate.output);

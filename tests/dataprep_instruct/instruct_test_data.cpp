@@ -129,8 +129,25 @@ bool is_subsequence(const std::vector<int16_t>& sub, const std::vector<int16_t>&
 
 }  // namespace
 
+// "k1,..;s0;..;sK" -> s0,k1,s1,...,kK,sK, and the listed keys.
+std::vector<int16_t> join_keys_first(const std::string& answer, std::vector<int16_t>& keys) {
+  std::vector<std::string> fields(1);
+  for (char c : answer) {
+    if (c == ';') fields.emplace_back();
+    else fields.back() += c;
+  }
+  keys = parse_codes(fields[0]);
+  EXPECT_EQ(fields.size(), keys.size() + 2) << answer;
+  std::vector<int16_t> codes;
+  for (size_t j = 1; j < fields.size(); ++j) {
+    if (j > 1 && j - 2 < keys.size()) codes.push_back(keys[j - 2]);
+    for (int16_t c : parse_codes(fields[j])) codes.push_back(c);
+  }
+  return codes;
+}
+
 void check_round_trip(const InstructData& d, const InstructionsFile& f, const Tokenizer& tok,
-                      const std::vector<TaskKind>& reversed) {
+                      const std::vector<TaskKind>& reversed, bool keys_first) {
   int64_t checked = 0;
   for (const auto& [name, s] : f.splits) {
     for (int64_t i = 0; i < s.examples(); ++i) {
@@ -144,7 +161,10 @@ void check_round_trip(const InstructData& d, const InstructionsFile& f, const To
       ASSERT_NE(r, std::string::npos);
       const std::vector<int16_t> source = expected_codes(d, s.motion[i], s.caption[i]);
       const TaskKind task = TaskKind(s.task[i]);
-      std::vector<int16_t> answer = parse_codes(text.substr(r + 13));
+      std::vector<int16_t> listed_keys;
+      const bool split = keys_first && task == TaskKind::Key;
+      std::vector<int16_t> answer = split ? join_keys_first(text.substr(r + 13), listed_keys)
+                                          : parse_codes(text.substr(r + 13));
       if (std::find(reversed.begin(), reversed.end(), task) != reversed.end())
         std::reverse(answer.begin(), answer.end());
       ASSERT_EQ(answer, source) << name << " example " << i;
@@ -166,6 +186,7 @@ void check_round_trip(const InstructData& d, const InstructionsFile& f, const To
         EXPECT_GE(cond.size(), std::min<size_t>(3, source.size()));
         EXPECT_LE(cond.size(), 5u);
         EXPECT_TRUE(is_subsequence(cond, source));
+        if (split) EXPECT_EQ(listed_keys, cond) << name << " example " << i;
       }
       ++checked;
     }

@@ -31,9 +31,12 @@ InstructPaths write_instruct_data(const InstructData& data, const std::string& d
 // Decodes every example of `file` with `tokenizer` and checks BOS/EOS framing, that the
 // prompt ends in "### Response:", the caption, the condition of each task, and that the
 // parsed answer equals the source codes of its caption's span (docs/method.md#caption-pairing,
-// computed here), last to first for the tasks in `reversed`.
+// computed here), last to first for the tasks in `reversed`; with `keys_first`, a key
+// answer must list the condition's codes and then the runs around them
+// (docs/method.md#answer-layouts), which are joined here to give the source codes.
 void check_round_trip(const InstructData& data, const InstructionsFile& file,
-                      const Tokenizer& tokenizer, const std::vector<TaskKind>& reversed = {});
+                      const Tokenizer& tokenizer, const std::vector<TaskKind>& reversed = {},
+                      bool keys_first = false);
 
 // The reference options plus honoured spans that the small data can exercise.
 InstructOptions test_options();

@@ -61,6 +61,28 @@ TEST(InstructDataset, ReversedTasksAnswerLastToFirst) {
   }
 }
 
+// instruct.key_answer: keys_first — key answers list the condition, then the runs around
+// it; joined they are the source codes. A key task reversed as well is refused.
+TEST(InstructDataset, KeysFirstKeyAnswersJoinToTheSource) {
+  MG_REQUIRE_FIXTURES();
+  test::TempDir dir;
+  test::InstructData d = test::make_instruct_data(40);
+  InstructPaths p = test::write_instruct_data(d, dir.path());
+  InstructOptions o = test::test_options();
+  o.tasks = {"t2m", "init", "last", "key"};
+  o.reversed_tasks = {"last"};
+  o.key_answer = "keys_first";
+  run_instruct(o, p, 1234, 2, "config: test");
+  test::check_round_trip(d, read_instructions(p.output), Tokenizer(p.tokenizer), {TaskKind::Last}, true);
+  o.reversed_tasks = {"key"};
+  try {
+    run_instruct(o, p, 1234, 2, "");
+    FAIL() << "a key task both reversed and keys_first";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("instruct.reversed_tasks"), std::string::npos) << e.what();
+  }
+}
+
 TEST(InstructDataset, ReferenceModeOneCaptionFourTasks) {
   MG_REQUIRE_FIXTURES();
   test::TempDir dir;

@@ -58,9 +58,23 @@ TEST(PromptTemplate, LastToken) {
 TEST(PromptTemplate, ReversedAnswer) {
   const RenderedExample forward = render_example(TaskKind::Last, "a person walks forward.", {7}, kCodes.data(), kCodes.size());
   const RenderedExample reversed =
-      render_example(TaskKind::Last, "a person walks forward.", {7}, kCodes.data(), kCodes.size(), true);
+      render_example(TaskKind::Last, "a person walks forward.", {7}, kCodes.data(), kCodes.size(),
+                     AnswerLayout::Reversed);
   EXPECT_EQ(reversed.prompt, forward.prompt);
   EXPECT_EQ(reversed.answer, "7,511,0,406,91,315");
+}
+
+// instruct.key_answer: keys_first — the prompt as in place, the answer the keys and then
+// the runs before, between and after them (empty where keys touch or end the motion).
+TEST(PromptTemplate, KeysFirstAnswer) {
+  const std::vector<int16_t> keys = {91, 406, 7};
+  const RenderedExample in_place = render_example(TaskKind::Key, "a person walks forward.", keys, kCodes.data(), kCodes.size());
+  const RenderedExample split = render_example(TaskKind::Key, "a person walks forward.", keys, kCodes.data(),
+                                               kCodes.size(), AnswerLayout::KeysFirst, {1, 2, 5});
+  EXPECT_EQ(split.prompt, in_place.prompt);
+  EXPECT_EQ(split.answer, "91,406,7;315;;0,511;");
+  EXPECT_EQ(render_example(TaskKind::Key, "a", {315}, kCodes.data(), kCodes.size(), AnswerLayout::KeysFirst, {0}).answer,
+            "315;;91,406,0,511,7");
 }
 
 TEST(PromptTemplate, KeyTokens) {

@@ -57,15 +57,22 @@ TEST(Config, OutOfRangeAndChoice) {
   EXPECT_NE(e.find("winograd"), std::string::npos) << e;
 }
 
-// The answer order and answer noise keys: an unknown or repeated task and a share out of
-// range are refused naming the key.
-TEST(Config, ReversedTasksAndAnswerNoiseNameTheirKeys) {
+// The answer layout and answer noise keys: an unknown or repeated task, an unknown key
+// layout, a key task both reversed and keys_first, and a share out of range are refused
+// naming the key.
+TEST(Config, AnswerLayoutsAndAnswerNoiseNameTheirKeys) {
   std::string e = error_of("instruct:\n  reversed_tasks: [last, final]\n");
   EXPECT_NE(e.find("instruct.reversed_tasks"), std::string::npos) << e;
   EXPECT_NE(e.find("final"), std::string::npos) << e;
   e = error_of("instruct:\n  reversed_tasks: [last, last]\n");
   EXPECT_NE(e.find("instruct.reversed_tasks"), std::string::npos) << e;
   EXPECT_NE(e.find("listed twice"), std::string::npos) << e;
+  e = error_of("instruct:\n  key_answer: first\n");
+  EXPECT_NE(e.find("instruct.key_answer"), std::string::npos) << e;
+  EXPECT_NE(e.find("keys_first"), std::string::npos) << e;
+  e = error_of("instruct:\n  key_answer: keys_first\n  reversed_tasks: [last, key]\n");
+  EXPECT_NE(e.find("instruct.reversed_tasks"), std::string::npos) << e;
+  EXPECT_NE(e.find("keys_first"), std::string::npos) << e;
   e = error_of("finetune:\n  answer_noise: 0.95\n");
   EXPECT_NE(e.find("finetune.answer_noise"), std::string::npos) << e;
   e = error_of("finetune:\n  answer_noise: -0.1\n");

@@ -49,6 +49,47 @@ TEST(AnswerParser, StrictRejectsWithAReasonAndLenientRecovers) {
   }
 }
 
+// Layouts (docs/method.md#answer-layouts): the codes come back in time order.
+TEST(AnswerParser, ReversedAndKeysFirstAnswersComeBackInTimeOrder) {
+  EXPECT_EQ(parse_code_answer("3,2,1", 300, AnswerLayout::Reversed).codes, (Codes{1, 2, 3}));
+  struct Case {
+    const char* answer;
+    Codes codes;
+  };
+  const Case ok[] = {
+      {"91,206,7;15;;0,11;", {15, 91, 206, 0, 11, 7}},  // keys 1, 2 and 5 of the motion
+      {"5;;", {5}},
+      {"5;1,2;3", {1, 2, 5, 3}},
+      {" 4,4;;; \n", {4, 4}},
+  };
+  for (const Case& c : ok) {
+    auto r = parse_code_answer(c.answer, 300, AnswerLayout::KeysFirst);
+    EXPECT_TRUE(r.strict_ok) << c.answer << ": " << r.error;
+    EXPECT_EQ(r.codes, c.codes) << c.answer;
+  }
+  struct Bad {
+    const char* answer;
+    const char* reason;
+    Codes lenient;  // a key only where a ';' gives it a place
+  };
+  const Bad bad[] = {
+      {"5;1", "1 keys need 2 runs after them, found 1", {1}},
+      {"5;1;2;3", "1 keys need 2 runs after them, found 3", {1, 5, 2, 3}},
+      {";1;2", "keys: empty answer", {1, 2}},
+      {"5,6", "2 keys need 3 runs after them, found 0", {5, 6}},
+      {"5;1,;2", "run 0: trailing comma", {1, 5, 2}},
+      {"5;1;300", "run 1: code 300 >= codebook size 300", {1, 5}},
+  };
+  for (const Bad& c : bad) {
+    auto r = parse_code_answer(c.answer, 300, AnswerLayout::KeysFirst);
+    EXPECT_FALSE(r.strict_ok) << c.answer;
+    EXPECT_NE(r.error.find(c.reason), std::string::npos) << c.answer << " -> " << r.error;
+    EXPECT_EQ(r.codes, c.lenient) << c.answer;
+  }
+  // A plain list never takes ';'.
+  EXPECT_FALSE(parse_code_answer("5;1;2", 300).strict_ok);
+}
+
 TEST(AnswerParser, CodeListForConditionsIsStrictAndNamesTheField) {
   EXPECT_EQ(parse_code_list("12,40,299", 300, "--codes"), (Codes{12, 40, 299}));
   EXPECT_EQ(parse_code_list(" 7 ", 300, "--codes"), (Codes{7}));

@@ -2,9 +2,12 @@
 // digit pieces), and, on a BPE vocabulary with multi-digit pieces, checked at every
 // state of random walks against an independent string-level rule: a text is a valid
 // prefix iff its comma-separated parts are numbers without leading zeros, < codebook,
-// at most max_codes of them, only the last one possibly empty or unfinished.
+// at most max_codes of them, only the last one possibly empty or unfinished. The same
+// for keys_first answers ("k1,..,kK;s0;..;sK"), with a rule of their own.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <functional>
 #include <random>
 #include <set>
 
@@ -31,8 +34,8 @@ Pieces allowed_pieces(const Tokenizer& t, const CodeGrammar& g, const CodeGramma
 }
 
 // State after feeding `text` one character piece at a time (LLaMA has single digits).
-CodeGrammar::State feed(const Tokenizer& t, const CodeGrammar& g, const std::string& text) {
-  CodeGrammar::State s;
+CodeGrammar::State feed(const Tokenizer& t, const CodeGrammar& g, const std::string& text,
+                        CodeGrammar::State s = {}) {
   for (char c : text) EXPECT_TRUE(g.advance(s, id_of(t, std::string(1, c)))) << text << " at " << c;
   return s;
 }
@@ -64,8 +67,30 @@ TEST_F(LlamaGrammar, CandidatesAreTheDigitAndCommaPieces) {
     EXPECT_EQ(tok_->piece(int(id)), text);
     texts.insert(text);
   }
-  // LLaMA has the ten digits, "," and ",," (never allowed: two commas in a row).
-  EXPECT_EQ(texts, with(digits_upto('9'), {",", ",,"}));
+  // LLaMA has the ten digits, "," and ",," (never allowed: two commas in a row), and
+  // ";", ";;", ";;;;" (keys_first answers only).
+  EXPECT_EQ(texts, with(digits_upto('9'), {",", ",,", ";", ";;", ";;;;"}));
+  EXPECT_TRUE(g.can_spell_keys_first());
+}
+
+TEST_F(LlamaGrammar, KeysFirstAllowedSetsByHand) {
+  CodeGrammar g(*tok_, 16, 3);  // codes 0..15, at most 3 of them, keys and runs together
+  const CodeGrammar::State start = CodeGrammar::start(AnswerLayout::KeysFirst);
+  auto at = [&](const std::string& text) { return allowed_pieces(*tok_, g, feed(*tok_, g, text, start)); };
+  const std::string eos = tok_->piece(tok_->eos_id());
+  EXPECT_EQ(at(""), digits_upto('9'));                                  // a key first
+  EXPECT_EQ(at("1"), with(digits_upto('5'), {",", ";", ";;"}));         // 1 key: two runs at most
+  EXPECT_EQ(at("1;"), with(digits_upto('9'), {";"}));                   // run 0 empty or a code
+  EXPECT_EQ(at("1;;"), with(digits_upto('9'), {eos.c_str()}));          // both runs open: may end
+  EXPECT_EQ(at("1;3"), (Pieces{",", ";"}));
+  EXPECT_EQ(at("1;3;4"), (Pieces{eos}));                                // a third code: no comma
+  EXPECT_EQ(at("1;3,"), digits_upto('9'));                              // never ';' after a comma
+  EXPECT_EQ(at("1,2;"), with(digits_upto('9'), {";", ";;"}));
+  EXPECT_EQ(at("1,2;3"), (Pieces{";", ";;"}));                          // a third code: no comma
+  EXPECT_EQ(at("1,2;3;"), (Pieces{";"}));                               // max_codes: runs stay empty
+  EXPECT_EQ(at("1,2;3;;"), (Pieces{eos}));
+  // A plain answer never takes ';'.
+  EXPECT_EQ(allowed_pieces(*tok_, g, feed(*tok_, g, "1")), with(digits_upto('5'), {",", eos.c_str()}));
 }
 
 TEST_F(LlamaGrammar, AllowedSetsByHand) {
@@ -144,6 +169,41 @@ bool complete(const std::string& s, int64_t codebook, int64_t max_codes) {
   return !s.empty() && s.back() != ',' && valid_prefix(s, codebook, max_codes);
 }
 
+// 60 random walks through the grammar from `start`: at every state the allowed set is
+// exactly the pieces of `alphabet` that keep the text a prefix by `prefix_ok`, plus EOS
+// when `complete_ok`; every walk ends complete.
+void walk_against_rule(const Tokenizer& tok, const CodeGrammar& g, const CodeGrammar::State& start,
+                       const std::string& alphabet, const std::function<bool(const std::string&)>& prefix_ok,
+                       const std::function<bool(const std::string&)>& complete_ok) {
+  std::mt19937 walk(11);
+  int64_t states = 0;
+  for (int w = 0; w < 60; ++w) {
+    CodeGrammar::State s = start;
+    std::string text;
+    while (true) {
+      std::set<int64_t> allowed;
+      for (int64_t id : g.allowed(s)) allowed.insert(id);
+      for (int id = 0; id < tok.vocab_size(); ++id) {
+        const std::string p = tok.piece(id);
+        bool expect;
+        if (id == tok.eos_id()) expect = complete_ok(text);
+        else if (p.empty() || p.find_first_not_of(alphabet) != std::string::npos) expect = false;
+        else expect = prefix_ok(text + p);
+        ASSERT_EQ(allowed.count(id) == 1, expect) << "after '" << text << "' piece '" << p << "'";
+      }
+      ++states;
+      ASSERT_FALSE(allowed.empty()) << "dead end after '" << text << "'";
+      auto it = allowed.begin();
+      std::advance(it, walk() % allowed.size());
+      ASSERT_TRUE(g.advance(s, *it));
+      if (*it == tok.eos_id()) break;
+      text += tok.piece(int(*it));
+    }
+    EXPECT_TRUE(complete_ok(text)) << text;
+  }
+  EXPECT_GT(states, 200);
+}
+
 TEST(BpeGrammar, MultiDigitPiecesFollowTheStringRule) {
   test::TempDir dir;
   // Code lists only, digits not split: BPE learns multi-digit pieces ("12", "130", ...).
@@ -166,33 +226,76 @@ TEST(BpeGrammar, MultiDigitPiecesFollowTheStringRule) {
   for (const auto& c : g.candidates()) multi += c.second.size() > 1;
   ASSERT_GE(multi, 5u) << "the BPE learnt too few multi-character pieces to test";
 
-  std::mt19937 walk(11);
-  int64_t states = 0;
-  for (int w = 0; w < 60; ++w) {
-    CodeGrammar::State s;
-    std::string text;
-    while (true) {
-      std::set<int64_t> allowed;
-      for (int64_t id : g.allowed(s)) allowed.insert(id);
-      for (int id = 0; id < tok.vocab_size(); ++id) {
-        const std::string p = tok.piece(id);
-        bool expect;
-        if (id == tok.eos_id()) expect = complete(text, codebook, max_codes);
-        else if (p.empty() || p.find_first_not_of("0123456789,") != std::string::npos) expect = false;
-        else expect = valid_prefix(text + p, codebook, max_codes);
-        ASSERT_EQ(allowed.count(id) == 1, expect) << "after '" << text << "' piece '" << p << "'";
-      }
-      ++states;
-      ASSERT_FALSE(allowed.empty()) << "dead end after '" << text << "'";
-      auto it = allowed.begin();
-      std::advance(it, walk() % allowed.size());
-      ASSERT_TRUE(g.advance(s, *it));
-      if (*it == tok.eos_id()) break;
-      text += tok.piece(int(*it));
-    }
-    EXPECT_TRUE(complete(text, codebook, max_codes)) << text;
+  walk_against_rule(tok, g, {}, "0123456789,", [&](const std::string& t) { return valid_prefix(t, codebook, max_codes); },
+                    [&](const std::string& t) { return complete(t, codebook, max_codes); });
+}
+
+// keys_first: ';'-fields; the first a complete non-empty list (the K keys) once a ';'
+// follows it, at most K+1 fields after it, each complete or empty but the last, which may
+// be unfinished; every number, and a comma's promise of one, counted against max_codes.
+bool keys_first_prefix(const std::string& s, int64_t codebook, int64_t max_codes) {
+  std::vector<std::string> fields(1);
+  for (char c : s) {
+    if (c == ';') fields.emplace_back();
+    else fields.back() += c;
   }
-  EXPECT_GT(states, 200);
+  if (fields.size() == 1) return valid_prefix(s, codebook, max_codes);
+  int64_t numbers = 0, keys = 0;
+  for (size_t f = 0; f < fields.size(); ++f) {
+    const std::string& t = fields[f];
+    const bool last = f + 1 == fields.size();
+    if (t.empty()) {
+      if (f == 0) return false;
+      continue;
+    }
+    if (!last && t.back() == ',') return false;
+    const int64_t parts = 1 + int64_t(std::count(t.begin(), t.end(), ','));
+    if (!valid_prefix(t, codebook, parts)) return false;
+    numbers += parts;
+    if (f == 0) keys = parts;
+  }
+  return numbers <= max_codes && int64_t(fields.size()) - 1 <= keys + 1;
+}
+
+bool keys_first_complete(const std::string& s, int64_t codebook, int64_t max_codes) {
+  if (!keys_first_prefix(s, codebook, max_codes) || s.empty() || s.back() == ',') return false;
+  const int64_t separators = std::count(s.begin(), s.end(), ';');
+  const std::string keys = s.substr(0, s.find(';'));
+  return separators >= 1 && separators == 1 + int64_t(std::count(keys.begin(), keys.end(), ',')) + 1;
+}
+
+TEST(BpeGrammar, KeysFirstPiecesFollowTheirStringRule) {
+  test::TempDir dir;
+  // keys_first answers, digits not split: BPE learns pieces across ',' and ';'.
+  std::vector<std::string> corpus;
+  std::mt19937 rng(5);
+  for (int i = 0; i < 400; ++i) {
+    const int keys = 1 + int(rng() % 3);
+    std::string line;
+    for (int k = 0; k < keys; ++k) line += (k ? "," : "") + std::to_string(rng() % 40);
+    for (int r = 0; r <= keys; ++r) {
+      line += ";";
+      const int n = int(rng() % 3);
+      for (int k = 0; k < n; ++k) line += (k ? "," : "") + std::to_string(rng() % 40 + 100 * (k % 2));
+    }
+    corpus.push_back(line);
+  }
+  TokenizerTrainOptions o;
+  o.vocab_size = 140;
+  o.split_digits = false;
+  o.byte_fallback = false;
+  train_tokenizer(corpus, dir / "keys", o);
+  Tokenizer tok(dir / "keys.model");
+  const int64_t codebook = 130, max_codes = 6;
+  CodeGrammar g(tok, codebook, max_codes);
+  ASSERT_TRUE(g.can_spell_keys_first());
+  size_t mixed = 0;
+  for (const auto& c : g.candidates()) mixed += c.second.size() > 1 && c.second.find(';') != std::string::npos;
+  ASSERT_GE(mixed, 3u) << "the BPE learnt too few pieces holding ';' to test";
+
+  walk_against_rule(tok, g, CodeGrammar::start(AnswerLayout::KeysFirst), "0123456789,;",
+                    [&](const std::string& t) { return keys_first_prefix(t, codebook, max_codes); },
+                    [&](const std::string& t) { return keys_first_complete(t, codebook, max_codes); });
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // project's BVH reader (same frames, same root trajectory).
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 
 #include "core/atomic_file.h"
@@ -111,7 +112,9 @@ TEST(GenerateFiles, ReversedTaskAnswersAreTurnedIntoTimeOrder) {
   const std::vector<PromptSpec> prompts = {{"last", "a person walks forward.", TaskKind::Last, {17}},
                                            {"init", "someone jumps.", TaskKind::Init, {17}}};
   const auto forward = run_generate(job, prompts, false);
-  job.reversed_tasks = {TaskKind::Last};
+  InstructOptions layout;
+  layout.reversed_tasks = {"last"};
+  job.layouts = AnswerLayouts(layout);
   job.output_dir = tmp / "reversed";
   const auto reversed = run_generate(job, prompts);
   ASSERT_EQ(reversed.size(), 2u);
@@ -127,6 +130,69 @@ TEST(GenerateFiles, ReversedTaskAnswersAreTurnedIntoTimeOrder) {
   for (const Json& c : last.at("codes").as_array()) written.push_back(c.as_int());
   EXPECT_EQ(written, reversed[0].codes);
   EXPECT_EQ(Json::parse(read_file(reversed[1].dir + "/sample.json")).at("answer_order").as_string(), "time");
+}
+
+// instruct.key_answer: keys_first — constrained answers of the key task list K codes and
+// then exactly K+1 runs ("k1,..;s0;..;sK"); the result's codes are the runs and keys
+// joined in time order (joined here by hand), other tasks are plain lists, and sample.json
+// says which layout the answer had. A tokenizer without a ';' piece is refused up front.
+TEST(GenerateFiles, KeysFirstAnswersAreJoinedIntoTimeOrder) {
+  MG_REQUIRE_FIXTURES();
+  test::TempDir tmp("gen-keys");
+  test::TinyWorld w = test::make_tiny_world(tmp.path(), test::llama_tokenizer_path(), 16, 5);
+  GenerateJob job = test::tiny_job(w);
+  job.opts.max_new_tokens = 80;
+  job.opts.max_codes = 12;
+  InstructOptions layout;
+  layout.key_answer = "keys_first";
+  job.layouts = AnswerLayouts(layout);
+  std::vector<PromptSpec> prompts;
+  for (int i = 0; i < 6; ++i)
+    prompts.push_back({"key" + std::to_string(i), "a person walks forward.", TaskKind::Key, {3, 9, 1}, uint64_t(i)});
+  prompts.push_back({"t2m", "someone jumps.", TaskKind::T2M, {}});
+  const auto results = run_generate(job, prompts);
+  ASSERT_EQ(results.size(), prompts.size());
+  int ended = 0;
+  for (size_t i = 0; i + 1 < results.size(); ++i) {
+    const SampleResult& r = results[i];
+    if (!r.ended) continue;
+    ++ended;
+    EXPECT_TRUE(r.strict_ok) << r.answer << ": " << r.error;
+    std::vector<std::vector<int64_t>> fields(1);
+    std::string number;
+    for (char c : r.answer + ";") {
+      if (std::isdigit(static_cast<unsigned char>(c))) { number += c; continue; }
+      if (!number.empty()) fields.back().push_back(std::stoll(number)), number.clear();
+      if (c == ';') fields.emplace_back();
+    }
+    fields.pop_back();  // the ';' appended above
+    ASSERT_GE(fields[0].size(), 1u) << r.answer;
+    ASSERT_EQ(fields.size(), fields[0].size() + 2) << r.answer;
+    std::vector<int64_t> joined = fields[1];
+    for (size_t j = 0; j < fields[0].size(); ++j) {
+      joined.push_back(fields[0][j]);
+      joined.insert(joined.end(), fields[j + 2].begin(), fields[j + 2].end());
+    }
+    EXPECT_EQ(r.codes, joined) << r.answer;
+    EXPECT_LE(int64_t(joined.size()), job.opts.max_codes);
+    const Json j = Json::parse(read_file(r.dir + "/sample.json"));
+    EXPECT_EQ(j.at("answer_order").as_string(), "keys_first");
+    EXPECT_EQ(r.features, MotionGenerator(job).decoder().decode(r.codes).features);
+  }
+  EXPECT_GE(ended, 3);
+  EXPECT_EQ(results.back().answer.find(';'), std::string::npos) << results.back().answer;
+  EXPECT_EQ(Json::parse(read_file(results.back().dir + "/sample.json")).at("answer_order").as_string(), "time");
+
+  test::TinyWorld bpe = test::make_tiny_world(tmp / "bpe", test::train_small_bpe(tmp / "bpe"), 16, 5);
+  GenerateJob no_separator = test::tiny_job(bpe);
+  no_separator.layouts = AnswerLayouts(layout);
+  try {
+    MotionGenerator g(no_separator);
+    FAIL() << "a tokenizer without ';' accepted for keys_first answers";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("instruct.key_answer"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(".model"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GenerateFiles, SameSeedSameSamplesOtherSeedOthers) {

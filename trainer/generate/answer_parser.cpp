@@ -1,5 +1,6 @@
 #include "trainer/generate/answer_parser.h"
 
+#include <algorithm>
 #include <cctype>
 
 #include "core/error.h"
@@ -32,15 +33,8 @@ std::string strict_parse(const std::string& text, int64_t codebook, std::vector<
   return "";
 }
 
-}  // namespace
-
-ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size) {
-  ParsedAnswer r;
-  const std::string text = trim(answer);
-  r.error = strict_parse(text, codebook_size, r.codes);
-  r.strict_ok = r.error.empty();
-  if (r.strict_ok) return r;
-  r.codes.clear();
+std::vector<int64_t> lenient_parse(const std::string& text, int64_t codebook_size) {
+  std::vector<int64_t> codes;
   for (size_t i = 0; i < text.size();) {
     if (!std::isdigit(static_cast<unsigned char>(text[i]))) { ++i; continue; }
     int64_t v = 0;
@@ -50,8 +44,67 @@ ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size)
       ++i;
     }
     if (v >= codebook_size) break;
-    r.codes.push_back(v);
+    codes.push_back(v);
   }
+  return codes;
+}
+
+std::vector<std::string> split_fields(const std::string& text) {
+  std::vector<std::string> fields(1);
+  for (char c : text) {
+    if (c == ';') fields.emplace_back();
+    else fields.back() += c;
+  }
+  return fields;
+}
+
+// s0,k1,s1,...: key j is placed after run j-1 when that run exists; further runs follow.
+std::vector<int64_t> join_keys_first(const std::vector<int64_t>& keys,
+                                     const std::vector<std::vector<int64_t>>& runs) {
+  std::vector<int64_t> codes;
+  for (size_t j = 0; j < runs.size(); ++j) {
+    if (j > 0 && j <= keys.size()) codes.push_back(keys[j - 1]);
+    codes.insert(codes.end(), runs[j].begin(), runs[j].end());
+  }
+  return codes;
+}
+
+std::string strict_keys_first(const std::string& text, int64_t codebook, std::vector<int64_t>& out) {
+  out.clear();
+  const std::vector<std::string> fields = split_fields(text);
+  std::vector<int64_t> keys;
+  if (std::string e = strict_parse(fields[0], codebook, keys); !e.empty()) return "keys: " + e;
+  if (fields.size() != keys.size() + 2)
+    return std::to_string(keys.size()) + " keys need " + std::to_string(keys.size() + 1) + " runs after them, found " +
+           std::to_string(fields.size() - 1);
+  std::vector<std::vector<int64_t>> runs(fields.size() - 1);
+  for (size_t j = 1; j < fields.size(); ++j)
+    if (!fields[j].empty())
+      if (std::string e = strict_parse(fields[j], codebook, runs[j - 1]); !e.empty())
+        return "run " + std::to_string(j - 1) + ": " + e;
+  out = join_keys_first(keys, runs);
+  return "";
+}
+
+}  // namespace
+
+ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size, AnswerLayout layout) {
+  ParsedAnswer r;
+  const std::string text = trim(answer);
+  r.error = layout == AnswerLayout::KeysFirst ? strict_keys_first(text, codebook_size, r.codes)
+                                               : strict_parse(text, codebook_size, r.codes);
+  r.strict_ok = r.error.empty();
+  if (!r.strict_ok) {
+    const std::vector<std::string> fields = split_fields(text);
+    if (layout != AnswerLayout::KeysFirst || fields.size() < 2) {
+      r.codes = lenient_parse(text, codebook_size);
+    } else {
+      std::vector<std::vector<int64_t>> runs;
+      for (size_t j = 1; j < fields.size(); ++j) runs.push_back(lenient_parse(fields[j], codebook_size));
+      r.codes = join_keys_first(lenient_parse(fields[0], codebook_size), runs);
+    }
+  }
+  if (layout == AnswerLayout::Reversed) std::reverse(r.codes.begin(), r.codes.end());
   return r;
 }
 

@@ -1,12 +1,17 @@
 #pragma once
-// Reading motion codes out of a model's answer. Strict: the whole answer must be
-// "c1,c2,...,cn" with 0 <= ci < codebook_size (what constrained decoding guarantees).
+// Reading motion codes out of a model's answer, in time order whatever its layout
+// (dataprep/instruct/answer_layout.h). Strict: the whole answer must be "c1,c2,...,cn"
+// with 0 <= ci < codebook_size (what constrained decoding guarantees); keys_first:
+// "k1,...,kK;s0;...;sK", the keys a non-empty list, each run empty or a list.
 // Lenient (the reference evaluation's rule): every maximal digit run, up to the first
-// value >= codebook_size. Unconstrained sampling reports strict failures and falls back
-// to the lenient codes.
+// value >= codebook_size; keys_first reads the ';'-fields so, and places a key only
+// where a ';' marks its place. Unconstrained sampling reports strict failures and falls
+// back to the lenient codes.
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "dataprep/instruct/answer_layout.h"
 
 namespace mg {
 
@@ -16,7 +21,8 @@ struct ParsedAnswer {
   std::string error;  // why the strict parse failed ("" when it succeeded)
 };
 
-ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size);
+ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size,
+                               AnswerLayout layout = AnswerLayout::Time);
 // Codes from the decimal list "12,5,301" given on a command line or in a prompt file;
 // throws mg::Error (BadInput) naming `what` for a malformed list or a code out of range.
 std::vector<int64_t> parse_code_list(const std::string& text, int64_t codebook_size,

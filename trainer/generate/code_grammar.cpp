@@ -13,13 +13,24 @@ CodeGrammar::CodeGrammar(const Tokenizer& tok, int64_t codebook_size, int64_t ma
     // inserts a space after "Response:", and byte pieces read "<0x33>".
     const std::string text = tok.piece(id);
     if (text.empty() || id == tok.eos_id() || id == tok.bos_id()) continue;
-    bool ok = true;
-    for (char c : text) ok = ok && ((c >= '0' && c <= '9') || c == ',');
-    if (ok) pieces_.emplace_back(id, text);
+    bool ok = true, separator = false;
+    for (char c : text) {
+      ok = ok && ((c >= '0' && c <= '9') || c == ',' || c == ';');
+      separator = separator || c == ';';
+    }
+    if (!ok) continue;
+    pieces_.emplace_back(id, text);
+    has_separator_ = has_separator_ || separator;
   }
   if (pieces_.empty())
     throw bad_input("the tokenizer has no digit or comma pieces: constrained decoding is impossible")
         .file(tok.path());
+}
+
+CodeGrammar::State CodeGrammar::start(AnswerLayout layout) {
+  State s;
+  s.keys_first = layout == AnswerLayout::KeysFirst;
+  return s;
 }
 
 bool CodeGrammar::simulate(State& s, const std::string& text) const {
@@ -29,16 +40,39 @@ bool CodeGrammar::simulate(State& s, const std::string& text) const {
       if (t.value < 0 || t.codes + 1 >= max_codes_) return false;  // room for one more
       ++t.codes;
       t.value = -1;
+      t.after_separator = false;
+      continue;
+    }
+    if (c == ';') {
+      if (!t.keys_first) return false;
+      if (t.keys < 0) {  // the key list ends: it holds at least one code
+        if (t.value < 0) return false;
+        t.keys = ++t.codes;
+      } else {           // another run: after a code or an empty run, while runs are missing
+        if (!(t.value >= 0 || t.after_separator) || t.runs >= t.keys + 1) return false;
+        if (t.value >= 0) ++t.codes;
+      }
+      ++t.runs;
+      t.value = -1;
+      t.after_separator = true;
       continue;
     }
     const int d = c - '0';
     if (t.value == 0) return false;  // no leading zeros
+    if (t.value < 0 && t.codes >= max_codes_) return false;
     const int64_t next = t.value < 0 ? d : t.value * 10 + d;
     if (next >= codebook_size_) return false;
     t.value = next;
+    t.after_separator = false;
   }
   s = t;
   return true;
+}
+
+bool CodeGrammar::may_end(const State& s) const {
+  if (!s.keys_first) return s.value >= 0;
+  // After a code, or on an empty last run; never after a comma.
+  return s.keys >= 0 && s.runs == s.keys + 1 && (s.value >= 0 || s.after_separator);
 }
 
 std::vector<int64_t> CodeGrammar::allowed(const State& s) const {
@@ -48,15 +82,15 @@ std::vector<int64_t> CodeGrammar::allowed(const State& s) const {
     State t = s;
     if (simulate(t, text)) ids.push_back(id);
   }
-  if (s.value >= 0) ids.push_back(eos_);
+  if (may_end(s)) ids.push_back(eos_);
   return ids;
 }
 
 bool CodeGrammar::advance(State& s, int64_t id) const {
   if (s.done) return false;
   if (id == eos_) {
-    if (s.value < 0) return false;
-    s.codes += 1;
+    if (!may_end(s)) return false;
+    if (s.value >= 0) s.codes += 1;
     s.done = true;
     return true;
   }

@@ -1,12 +1,17 @@
 #pragma once
 // Constrained decoding of motion-code answers. The answer must read
 // "c1,c2,...,cn" then EOS: decimal numbers without leading zeros, each < codebook_size,
-// 1 <= n <= max_codes. For every tokenizer piece made only of digits and commas the
-// grammar simulates the piece character by character, so any vocabulary works (LLaMA
-// splits digits into single tokens; a BPE with multi-digit pieces is handled too).
+// 1 <= n <= max_codes. A keys_first answer (dataprep/instruct/answer_layout.h) reads
+// "k1,...,kK;s0;...;sK" then EOS: K >= 1 listed codes, then exactly K+1 runs, each
+// empty or a code list, every number counted against max_codes. For every tokenizer
+// piece made only of digits, commas and ';' the grammar simulates the piece character by
+// character, so any vocabulary works (LLaMA splits digits into single tokens; a BPE with
+// multi-digit pieces is handled too).
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "dataprep/instruct/answer_layout.h"
 
 namespace mg {
 
@@ -16,12 +21,19 @@ class CodeGrammar {
  public:
   CodeGrammar(const Tokenizer& tokenizer, int64_t codebook_size, int64_t max_codes);
 
-  // Parser state of one answer in progress.
+  // Parser state of one answer in progress; start(layout) is the empty answer.
   struct State {
     int64_t value = -1;   // the number being read (-1: at the start of a number)
-    int64_t codes = 0;    // numbers completed (commas seen)
+    int64_t codes = 0;    // numbers completed
     bool done = false;    // EOS emitted
+    bool keys_first = false;
+    int64_t keys = -1;    // keys_first: codes listed before the first ';' (-1: still listing)
+    int64_t runs = 0;     // keys_first: runs opened by a ';'
+    bool after_separator = false;  // keys_first: the last character was ';'
   };
+  static State start(AnswerLayout layout);
+  // Whether the vocabulary can spell a keys_first answer (has a piece holding ';').
+  bool can_spell_keys_first() const { return has_separator_; }
 
   // Token ids allowed next (EOS included when the answer may end here).
   std::vector<int64_t> allowed(const State& s) const;
@@ -33,8 +45,10 @@ class CodeGrammar {
 
  private:
   bool simulate(State& s, const std::string& text) const;
+  bool may_end(const State& s) const;
   std::vector<std::pair<int64_t, std::string>> pieces_;  // (id, text)
   int64_t eos_, codebook_size_, max_codes_;
+  bool has_separator_ = false;
 };
 
 }  // namespace mg

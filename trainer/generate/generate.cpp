@@ -63,8 +63,13 @@ struct MotionGenerator::Impl {
     if (tokenizer.vocab_size() != model->config().vocab_size)
       throw bad_input("tokenizer has " + std::to_string(tokenizer.vocab_size()) + " pieces, the model " +
                       std::to_string(model->config().vocab_size)).file(tokenizer_path(job));
-    if (job.opts.constrained)
+    if (job.opts.constrained) {
       grammar = std::make_unique<CodeGrammar>(tokenizer, job.vqvae.nb_code, job.opts.max_codes);
+      if (job.layouts.any_keys_first() && !grammar->can_spell_keys_first())
+        throw bad_input("the tokenizer has no piece holding ';': keys_first answers can not be spelled")
+            .file(tokenizer_path(job))
+            .field("instruct.key_answer");
+    }
     gen.sampling = {job.opts.temperature, job.opts.top_k, job.opts.top_p};
     gen.max_new_tokens = job.opts.max_new_tokens;
     gen.eos_id = tokenizer.eos_id();
@@ -92,7 +97,9 @@ std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec
   std::vector<SampleResult> results(prompts.size());
   std::vector<std::vector<int64_t>> ids;
   std::vector<uint64_t> seeds;
+  TokenGenerationOptions gen = impl_->gen;
   for (const PromptSpec& p : prompts) {
+    gen.grammar_start_of.push_back(CodeGrammar::start(job.layouts.of(p.task)));
     std::vector<int64_t> row = {tokenizer.bos_id()};
     for (int t : tokenizer.encode(prompt_text(p))) row.push_back(t);
     ids.push_back(std::move(row));
@@ -100,24 +107,27 @@ std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec
   }
   // Continuous batching: batch_size rows decode at once, a finished row's slot goes to
   // the next prompt.
-  const auto out = generate_tokens(*impl_->model, ids, seeds, impl_->gen, impl_->grammar.get());
+  const auto out = generate_tokens(*impl_->model, ids, seeds, gen, impl_->grammar.get());
   for (size_t i = 0; i < prompts.size(); ++i) {
     SampleResult& r = results[i];
     r.prompt = prompts[i];
     r.ended = out[i].ended;
     std::vector<int> toks(out[i].tokens.begin(), out[i].tokens.end());
     r.answer = tokenizer.decode(toks);
-    ParsedAnswer parsed = parse_code_answer(r.answer, job.vqvae.nb_code);
+    r.answer_layout = job.layouts.of(r.prompt.task);
+    ParsedAnswer parsed = parse_code_answer(r.answer, job.vqvae.nb_code, r.answer_layout);
     r.strict_ok = parsed.strict_ok && r.ended;
     // A cut-off answer is reported as cut off first (a constrained one can fail only so;
     // its text may then end in a comma), with the parse failure after it.
     r.error = r.ended ? parsed.error
                       : "no EOS within max_new_tokens" + (parsed.strict_ok ? "" : " (" + parsed.error + ")");
     r.codes = parsed.codes;
-    if (int64_t(r.codes.size()) > job.opts.max_codes) r.codes.resize(size_t(job.opts.max_codes));
-    r.answer_reversed = std::find(job.reversed_tasks.begin(), job.reversed_tasks.end(), r.prompt.task) !=
-                        job.reversed_tasks.end();
-    if (r.answer_reversed) std::reverse(r.codes.begin(), r.codes.end());
+    // Past max_codes (a lenient parse only), keep what the answer wrote first.
+    const size_t max_codes = size_t(job.opts.max_codes);
+    if (r.codes.size() > max_codes && r.answer_layout == AnswerLayout::Reversed)
+      r.codes.erase(r.codes.begin(), r.codes.end() - long(max_codes));
+    else if (r.codes.size() > max_codes)
+      r.codes.resize(max_codes);
     if (!r.codes.empty()) {
       DecodedMotion m = impl_->decoder.decode(r.codes);
       r.features = std::move(m.features);

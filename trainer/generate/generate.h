@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dataprep/h5/instructions_file.h"
+#include "dataprep/instruct/answer_layout.h"
 #include "trainer/generate/generate_options.h"
 #include "trainer/llama/lora_options.h"
 #include "trainer/llama/model_options.h"
@@ -36,9 +37,9 @@ struct GenerateJob {
   std::string skeleton = "humanml3d";
   double fps = 20;
   GenerateOptions opts;
-  // Tasks whose answers list codes from the last to the first (instruct.reversed_tasks):
-  // their codes are turned back into time order before anything else sees them.
-  std::vector<TaskKind> reversed_tasks;
+  // How each task's answers list their codes (instruct.reversed_tasks, key_answer): the
+  // parser turns them back into time order before anything else sees them.
+  AnswerLayouts layouts;
   uint64_t seed = 1234;
   std::string device = "cpu";
   std::string output_dir;
@@ -50,7 +51,7 @@ struct SampleResult {
   std::vector<int64_t> codes;       // parsed codes in time order (lenient fallback when
                                     // strict failed)
   bool strict_ok = false;
-  bool answer_reversed = false;     // the answer listed the codes last to first
+  AnswerLayout answer_layout = AnswerLayout::Time;  // how the answer listed its codes
   bool ended = false;               // EOS produced
   std::string error;                // strict parse failure reason
   std::vector<float> features;      // (4L, D) de-normalized; empty when no codes

@@ -76,8 +76,8 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
   j["codes"] = codes;
   j["condition_frames"] = hl;
   j["answer"] = r.answer;
-  // "reversed": the answer lists the codes last to first and `codes` is it turned around.
-  j["answer_order"] = r.answer_reversed ? "reversed" : "time";
+  // How `answer` lists the codes (docs/formats.md#samplejson); `codes` is in time order.
+  j["answer_order"] = layout_name(r.answer_layout);
   j["parsed"] = r.strict_ok;
   j["error"] = r.error;
   j["frames"] = frames;

@@ -68,7 +68,7 @@ class Batch {
     for (auto [i, p] : entries) {
       row_[size_t(i)] = p;
       seqs_[size_t(i)] = prompts_[size_t(p)];
-      states_[size_t(i)] = {};
+      states_[size_t(i)] = opt_.grammar_start_of.empty() ? CodeGrammar::State{} : opt_.grammar_start_of[size_t(p)];
       produced_[size_t(i)] = 0;
     }
     if (!opt_.use_cache) return;  // the next step's full forward covers them
@@ -173,6 +173,8 @@ std::vector<GeneratedTokens> generate_tokens(LlamaModel& model,
   if (seeds.size() != prompts.size()) throw internal_error("generate_tokens: one seed per prompt");
   if (!opt.max_new_tokens_of.empty() && opt.max_new_tokens_of.size() != prompts.size())
     throw internal_error("generate_tokens: max_new_tokens_of needs one limit per prompt");
+  if (!opt.grammar_start_of.empty() && opt.grammar_start_of.size() != prompts.size())
+    throw internal_error("generate_tokens: grammar_start_of needs one state per prompt");
   int64_t capacity = 0;
   for (size_t i = 0; i < prompts.size(); ++i) {
     if (prompts[i].empty()) throw bad_input("empty prompt");
