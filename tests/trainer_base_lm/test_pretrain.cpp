@@ -14,6 +14,8 @@
 #include "tests/trainer_llama/llama_test_util.h"
 #include "trainer/base_lm/pretrain.h"
 #include "trainer/base_lm/pretrain_corpus.h"
+#include "trainer/finetune/micro_batch.h"
+#include "trainer/training/adamw.h"
 #include "trainer/llama/llama_model.h"
 
 namespace mg {
@@ -149,6 +151,43 @@ TEST(PretrainBase, TheLossFalls) {
   EXPECT_EQ(r.steps, 40);
   EXPECT_LT(r.last_loss, 0.7 * r.first_loss) << r.first_loss << " -> " << r.last_loss;
   for (const auto& [name, p] : model.base_parameters()) EXPECT_FALSE(p.requires_grad()) << name;
+}
+
+// copy_accuracy: a random base predicts none of the held-out copies; the same base trained
+// on exactly those documents until it knows them predicts (nearly) all.
+TEST(PretrainBase, CopyAccuracyIsNoneForARandomBaseAndAllForOneThatKnowsTheDocuments) {
+  MG_REQUIRE_FIXTURES();
+  MotionsFile m;
+  CodesFile c;
+  tiny_dataset(&m, &c);
+  c.codebook_size = 40;
+  const PretrainCorpus corpus(m, c, "x", 7);
+  const Tokenizer tok(test::fixture("llama/tokenizer.model"));
+  LlamaConfig cfg = test::tiny_config(/*gqa=*/true, false);
+  cfg.vocab_size = tok.vocab_size();
+  LlamaModel model(cfg, random_llama_weights(cfg, 3), torch::kFloat32, "test");
+  const int documents = 2;
+  EXPECT_LT(copy_accuracy(model, corpus, tok, documents), 0.2);
+
+  InstructionSplit docs;
+  docs.offsets = {0};
+  for (int d = 0; d < documents; ++d) {
+    docs.tokens.push_back(tok.bos_id());
+    for (int t : tok.encode(corpus.held_out_copy(d))) docs.tokens.push_back(t);
+    docs.offsets.push_back(int64_t(docs.tokens.size()));
+    docs.prompt_len.push_back(1);
+  }
+  model.set_base_trainable(true);
+  model.train(true);
+  AdamW adam(model.base_parameters(), {0.9, 0.95, 1e-8, 0.0});
+  const MicroBatch mb = make_micro_batch(docs, {0, 1}, 512, LossOn::All, model.device());
+  for (int step = 0; step < 60; ++step) {
+    summed_token_loss(model, mb).backward();
+    adam.step(1e-2);
+    adam.zero_grad();
+  }
+  model.set_base_trainable(false);
+  EXPECT_GT(copy_accuracy(model, corpus, tok, documents), 0.9);
 }
 
 // A base loaded from its folder aliases the read-only file mapping; making it trainable

@@ -39,8 +39,9 @@ BaseLmReport create_base_lm(const std::string& dir, const BaseLmInputs& inputs, 
     const PretrainCorpus corpus(read_motions_index(inputs.motions), read_codes(inputs.codes), inputs.codes, seed);
     LlamaModel model(c, random_llama_weights(c, seed), torch::kFloat32, "random base");
     const PretrainReport p = pretrain_base(model, corpus, tok, o);
-    spdlog::info("base-lm: pretrained {} steps in {:.0f} s, loss {:.3f} -> {:.3f}", p.steps, p.seconds, p.first_loss,
-                 p.last_loss);
+    r.copy_accuracy = copy_accuracy(model, corpus, tok, 32);
+    spdlog::info("base-lm: pretrained {} steps in {:.0f} s, loss {:.3f} -> {:.3f}; copies {:.1f}% of held-out "
+                 "random codes (teacher-forced)", p.steps, p.seconds, p.first_loss, p.last_loss, 100 * r.copy_accuracy);
     r.pretrain_loss = p.last_loss;
     save_merged(dir, model, MergedLayout{});
   } else {

@@ -10,6 +10,7 @@ struct BaseLmReport {
   int64_t vocab_size = 0;
   int64_t parameters = 0;
   double pretrain_loss = 0;  // mean token loss of the last pretraining step (0 = none)
+  double copy_accuracy = 0;  // copy_accuracy() of the pretrained base (0 = none)
 };
 
 struct BaseLmInputs {

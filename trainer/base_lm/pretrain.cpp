@@ -12,6 +12,32 @@
 
 namespace mg {
 
+double copy_accuracy(LlamaModel& model, const PretrainCorpus& corpus, const Tokenizer& tokenizer,
+                     int documents) {
+  torch::NoGradGuard no_grad;
+  const bool was_training = model.is_training();
+  model.train(false);
+  int64_t right = 0, total = 0;
+  for (int d = 0; d < documents; ++d) {
+    const std::string doc = corpus.held_out_copy(d);
+    // The second copy starts where the first one and its line break end.
+    const size_t first = tokenizer.encode(doc.substr(0, doc.find('\n') + 1)).size() + 1;
+    std::vector<int64_t> ids = {tokenizer.bos_id()};
+    for (int t : tokenizer.encode(doc)) ids.push_back(t);
+    const torch::Tensor input = torch::tensor(ids, torch::kInt64).unsqueeze(0).to(model.device());
+    const torch::Tensor predicted = model.forward(input).argmax(-1).squeeze(0).cpu();
+    const int64_t* p = predicted.data_ptr<int64_t>();
+    for (size_t i = std::max<size_t>(first, 1); i < ids.size(); ++i) {
+      const std::string piece = tokenizer.piece(int(ids[i]));
+      if (piece.find_first_not_of("0123456789") != std::string::npos) continue;  // commas
+      right += p[i - 1] == ids[i];
+      ++total;
+    }
+  }
+  model.train(was_training);
+  return total ? double(right) / double(total) : 0.0;
+}
+
 PretrainReport pretrain_base(LlamaModel& model, const PretrainCorpus& corpus, const Tokenizer& tokenizer,
                              const BaseLmOptions& o) {
   model.set_base_trainable(true);

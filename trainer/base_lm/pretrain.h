@@ -18,6 +18,12 @@ struct PretrainReport {
   double seconds = 0;
 };
 
+// Teacher-forced share of the code tokens of the second half of `documents` held-out
+// copy documents (PretrainCorpus::held_out_copy) that `model` predicts exactly (argmax):
+// near 1 when the base copies from its context, near 1 / codebook when it cannot.
+double copy_accuracy(LlamaModel& model, const PretrainCorpus& corpus, const Tokenizer& tokenizer,
+                     int documents);
+
 // Trains every base parameter of `model` (float32, owned tensors) in place.
 PretrainReport pretrain_base(LlamaModel& model, const PretrainCorpus& corpus, const Tokenizer& tokenizer,
                              const BaseLmOptions& opts);

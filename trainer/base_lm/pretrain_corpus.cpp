@@ -7,10 +7,11 @@ namespace mg {
 
 namespace {
 constexpr uint64_t kDocumentStream = 41;
+constexpr uint64_t kHeldOutCopyStream = 42;
 }
 
 PretrainCorpus::PretrainCorpus(const MotionsFile& m, const CodesFile& c, const std::string& source, uint64_t seed)
-    : seed_(seed) {
+    : codebook_size_(c.codebook_size), seed_(seed) {
   std::vector<char> train(size_t(m.clips()), 0);
   for (int32_t i : m.splits.at("train")) train[size_t(i)] = 1;
   for (size_t k = 0; k < m.caption_text.size(); ++k)
@@ -44,6 +45,17 @@ std::string PretrainCorpus::document(int64_t index) const {
       return list + "\n" + list;
     }
   }
+}
+
+// Uniformly random codes can only be predicted the second time by copying them, by
+// content: what a key condition asks of the base, and what predictable motion lists do
+// not test.
+std::string PretrainCorpus::held_out_copy(int64_t index) const {
+  SplitMix64 rng(seed_, {kHeldOutCopyStream, uint64_t(index)});
+  std::string list;
+  for (int64_t n = rng.between(3, 48); n > 0; --n)
+    list += (list.empty() ? "" : ",") + std::to_string(rng.below(uint64_t(codebook_size_)));
+  return list + "\n" + list;
 }
 
 std::vector<int32_t> PretrainCorpus::tokens(const Tokenizer& tokenizer, int64_t index, int max_len) const {

@@ -23,11 +23,15 @@ class PretrainCorpus {
   PretrainCorpus(const MotionsFile& motions, const CodesFile& codes, const std::string& source, uint64_t seed);
   // Document `index` as text.
   std::string document(int64_t index) const;
+  // Uniformly random codes, a line break, and the same codes again, from a stream of its
+  // own (never a training document): a probe of how well a base copies by content.
+  std::string held_out_copy(int64_t index) const;
   // [BOS] + tokens + [EOS], cut to max_len tokens.
   std::vector<int32_t> tokens(const Tokenizer& tokenizer, int64_t index, int max_len) const;
 
  private:
   std::vector<std::string> captions_, code_lists_;
+  int64_t codebook_size_;
   uint64_t seed_;
 };
 
