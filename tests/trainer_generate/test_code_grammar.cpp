@@ -169,6 +169,17 @@ bool complete(const std::string& s, int64_t codebook, int64_t max_codes) {
   return !s.empty() && s.back() != ',' && valid_prefix(s, codebook, max_codes);
 }
 
+// A BPE on `corpus` with digits not split, so that it learns pieces of several digits
+// (and of the separators between them).
+Tokenizer train_whole_number_bpe(const std::vector<std::string>& corpus, const std::string& prefix, int vocab) {
+  TokenizerTrainOptions o;
+  o.vocab_size = vocab;
+  o.split_digits = false;
+  o.byte_fallback = false;
+  train_tokenizer(corpus, prefix, o);
+  return Tokenizer(prefix + ".model");
+}
+
 // 60 random walks through the grammar from `start`: at every state the allowed set is
 // exactly the pieces of `alphabet` that keep the text a prefix by `prefix_ok`, plus EOS
 // when `complete_ok`; every walk ends complete.
@@ -214,12 +225,7 @@ TEST(BpeGrammar, MultiDigitPiecesFollowTheStringRule) {
     for (int k = 0; k < 6; ++k) line += (k ? "," : "") + std::to_string(rng() % 40 + (k % 2) * 100);
     corpus.push_back(line);
   }
-  TokenizerTrainOptions o;
-  o.vocab_size = 120;
-  o.split_digits = false;
-  o.byte_fallback = false;
-  train_tokenizer(corpus, dir / "multi", o);
-  Tokenizer tok(dir / "multi.model");
+  const Tokenizer tok = train_whole_number_bpe(corpus, dir / "multi", 120);
   const int64_t codebook = 130, max_codes = 4;
   CodeGrammar g(tok, codebook, max_codes);
   size_t multi = 0;
@@ -280,12 +286,7 @@ TEST(BpeGrammar, KeysFirstPiecesFollowTheirStringRule) {
     }
     corpus.push_back(line);
   }
-  TokenizerTrainOptions o;
-  o.vocab_size = 140;
-  o.split_digits = false;
-  o.byte_fallback = false;
-  train_tokenizer(corpus, dir / "keys", o);
-  Tokenizer tok(dir / "keys.model");
+  const Tokenizer tok = train_whole_number_bpe(corpus, dir / "keys", 140);
   const int64_t codebook = 130, max_codes = 6;
   CodeGrammar g(tok, codebook, max_codes);
   ASSERT_TRUE(g.can_spell_keys_first());
