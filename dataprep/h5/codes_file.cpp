@@ -1,10 +1,8 @@
 // codes.h5 schema (layout in codes_file.h): validated write, checked read.
 #include "dataprep/h5/codes_file.h"
 
-#include "core/atomic_file.h"
 #include "core/build_info.h"
 #include "core/error.h"
-#include "core/strings.h"
 #include "dataprep/h5/h5io.h"
 #include "dataprep/layout/split_lists.h"
 
@@ -90,12 +88,7 @@ void check_body(const H5File& f, const CodesFile& c) {
 
 void write_codes(const std::string& path, const CodesFile& c) {
   check_consistent(c);
-  const std::string display = file_name_of(path);
-  write_atomically(path, [&](const std::string& tmp) {
-    H5File f = H5File::create(tmp, display);
-    write_body(f, c);
-    f.close();
-  });
+  write_h5_atomically(path, [&](H5File& h) { write_body(h, c); });
 }
 
 CodesFile read_codes(const std::string& path) {

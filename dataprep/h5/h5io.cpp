@@ -11,6 +11,7 @@
 #include <cstring>
 #include <exception>
 
+#include "core/atomic_file.h"
 #include "core/strings.h"
 #include "core/utf8.h"
 
@@ -104,6 +105,15 @@ H5File H5File::create(const std::string& path, const std::string& display) {
   hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
   if (id < 0) throw hdf5_failure(name, "", "cannot create HDF5 file");
   return H5File(H5Handle(id), name, true);
+}
+
+void write_h5_atomically(const std::string& path, const std::function<void(H5File&)>& body) {
+  const std::string display = file_name_of(path);
+  write_atomically(path, [&](const std::string& tmp) {
+    H5File f = H5File::create(tmp, display);
+    body(f);
+    f.close();
+  });
 }
 
 H5File H5File::open(const std::string& path, const std::string& display) {

@@ -25,6 +25,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -172,5 +173,10 @@ class H5File {
   std::string display_;
   bool writable_ = false;
 };
+
+// Writes `path` through write_atomically (core/atomic_file.h): `body` fills a file
+// created at the temporary path, named in errors by `path`'s file name; it is closed and
+// renamed into place only when everything succeeded.
+void write_h5_atomically(const std::string& path, const std::function<void(H5File&)>& body);
 
 }  // namespace mg

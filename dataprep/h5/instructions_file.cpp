@@ -3,10 +3,8 @@
 
 #include <optional>
 
-#include "core/atomic_file.h"
 #include "core/build_info.h"
 #include "core/error.h"
-#include "core/strings.h"
 #include "dataprep/h5/h5io.h"
 
 namespace mg {
@@ -127,12 +125,7 @@ void write_instructions(const std::string& path, const InstructionsFile& f) {
     if (auto p = find_problem(s, f))
       throw internal_error("write_instructions: /" + name + "/" + p->field + ": " + p->message +
                            (p->row >= 0 ? " (row " + std::to_string(p->row) + ")" : ""));
-  const std::string display = file_name_of(path);
-  write_atomically(path, [&](const std::string& tmp) {
-    H5File h = H5File::create(tmp, display);
-    write_body(h, f);
-    h.close();
-  });
+  write_h5_atomically(path, [&](H5File& h) { write_body(h, f); });
 }
 
 InstructionsFile read_instructions_header(const std::string& path) {

@@ -3,11 +3,9 @@
 
 #include <algorithm>
 
-#include "core/atomic_file.h"
 #include "core/build_info.h"
 #include "core/error.h"
 #include "core/json.h"
-#include "core/strings.h"
 #include "dataprep/h5/h5io.h"
 #include "dataprep/layout/split_lists.h"
 
@@ -163,12 +161,7 @@ void check_features_shape(const H5File& f, const MotionsFile& m) {
 
 void write_motions(const std::string& path, const MotionsFile& m) {
   check_consistent(m);
-  const std::string display = file_name_of(path);
-  write_atomically(path, [&](const std::string& tmp) {
-    H5File f = H5File::create(tmp, display);
-    write_body(f, m);
-    f.close();
-  });
+  write_h5_atomically(path, [&](H5File& h) { write_body(h, m); });
 }
 
 MotionsFile read_motions(const std::string& path) {

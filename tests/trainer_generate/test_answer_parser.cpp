@@ -52,6 +52,9 @@ TEST(AnswerParser, StrictRejectsWithAReasonAndLenientRecovers) {
 // Layouts (docs/method.md#answer-layouts): the codes come back in time order.
 TEST(AnswerParser, ReversedAndKeysFirstAnswersComeBackInTimeOrder) {
   EXPECT_EQ(parse_code_answer("3,2,1", 300, AnswerLayout::Reversed).codes, (Codes{1, 2, 3}));
+  // Past max_codes (a lenient parse only) the first codes the answer wrote are kept.
+  EXPECT_EQ(parse_code_answer("1 2 3 4", 300, AnswerLayout::Time, 2).codes, (Codes{1, 2}));
+  EXPECT_EQ(parse_code_answer("5 4 3 2 1", 300, AnswerLayout::Reversed, 3).codes, (Codes{3, 4, 5}));
   struct Case {
     const char* answer;
     Codes codes;

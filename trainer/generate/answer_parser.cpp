@@ -88,7 +88,8 @@ std::string strict_keys_first(const std::string& text, int64_t codebook, std::ve
 
 }  // namespace
 
-ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size, AnswerLayout layout) {
+ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size, AnswerLayout layout,
+                               int64_t max_codes) {
   ParsedAnswer r;
   const std::string text = trim(answer);
   r.error = layout == AnswerLayout::KeysFirst ? strict_keys_first(text, codebook_size, r.codes)
@@ -104,6 +105,7 @@ ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size,
       r.codes = join_keys_first(lenient_parse(fields[0], codebook_size), runs);
     }
   }
+  if (int64_t(r.codes.size()) > max_codes) r.codes.resize(size_t(max_codes));
   if (layout == AnswerLayout::Reversed) std::reverse(r.codes.begin(), r.codes.end());
   return r;
 }

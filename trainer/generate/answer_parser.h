@@ -21,8 +21,10 @@ struct ParsedAnswer {
   std::string error;  // why the strict parse failed ("" when it succeeded)
 };
 
+// At most `max_codes` codes are kept (only a lenient parse can find more): the first the
+// answer wrote, so a reversed answer keeps its last codes in time order.
 ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size,
-                               AnswerLayout layout = AnswerLayout::Time);
+                               AnswerLayout layout = AnswerLayout::Time, int64_t max_codes = INT64_MAX);
 // Codes from the decimal list "12,5,301" given on a command line or in a prompt file;
 // throws mg::Error (BadInput) naming `what` for a malformed list or a code out of range.
 std::vector<int64_t> parse_code_list(const std::string& text, int64_t codebook_size,

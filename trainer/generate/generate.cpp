@@ -114,20 +114,14 @@ std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec
     r.ended = out[i].ended;
     std::vector<int> toks(out[i].tokens.begin(), out[i].tokens.end());
     r.answer = tokenizer.decode(toks);
-    r.answer_layout = job.layouts.of(r.prompt.task);
-    ParsedAnswer parsed = parse_code_answer(r.answer, job.vqvae.nb_code, r.answer_layout);
+    ParsedAnswer parsed =
+        parse_code_answer(r.answer, job.vqvae.nb_code, job.layouts.of(r.prompt.task), job.opts.max_codes);
     r.strict_ok = parsed.strict_ok && r.ended;
     // A cut-off answer is reported as cut off first (a constrained one can fail only so;
     // its text may then end in a comma), with the parse failure after it.
     r.error = r.ended ? parsed.error
                       : "no EOS within max_new_tokens" + (parsed.strict_ok ? "" : " (" + parsed.error + ")");
     r.codes = parsed.codes;
-    // Past max_codes (a lenient parse only), keep what the answer wrote first.
-    const size_t max_codes = size_t(job.opts.max_codes);
-    if (r.codes.size() > max_codes && r.answer_layout == AnswerLayout::Reversed)
-      r.codes.erase(r.codes.begin(), r.codes.end() - long(max_codes));
-    else if (r.codes.size() > max_codes)
-      r.codes.resize(max_codes);
     if (!r.codes.empty()) {
       DecodedMotion m = impl_->decoder.decode(r.codes);
       r.features = std::move(m.features);

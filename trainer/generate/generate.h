@@ -51,7 +51,6 @@ struct SampleResult {
   std::vector<int64_t> codes;       // parsed codes in time order (lenient fallback when
                                     // strict failed)
   bool strict_ok = false;
-  AnswerLayout answer_layout = AnswerLayout::Time;  // how the answer listed its codes
   bool ended = false;               // EOS produced
   std::string error;                // strict parse failure reason
   std::vector<float> features;      // (4L, D) de-normalized; empty when no codes

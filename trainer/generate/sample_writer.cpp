@@ -77,7 +77,7 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
   j["condition_frames"] = hl;
   j["answer"] = r.answer;
   // How `answer` lists the codes (docs/formats.md#samplejson); `codes` is in time order.
-  j["answer_order"] = layout_name(r.answer_layout);
+  j["answer_order"] = layout_name(job.layouts.of(r.prompt.task));
   j["parsed"] = r.strict_ok;
   j["error"] = r.error;
   j["frames"] = frames;
