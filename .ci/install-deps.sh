@@ -14,6 +14,7 @@ packages=(
   libgtest-dev
   zlib1g-dev
   python3 python3-numpy python3-h5py python3-torch python3-scipy python3-pil
+  chromium                 # report.html is tested in a real browser, headless
 )
 
 missing=()

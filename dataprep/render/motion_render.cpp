@@ -8,6 +8,12 @@
 #include "dataprep/render/png_writer.h"
 
 namespace mg {
+
+uint8_t chain_color(size_t chain) {
+  static const uint8_t colors[] = {kRed, kBlue, kBlack, kRed, kBlue};
+  return colors[chain % 5];
+}
+
 namespace {
 
 // Orthographic camera that follows the root on the ground plane.
@@ -30,11 +36,6 @@ struct Camera {
     sy = cy - (y * ce - zr * se) * scale;
   }
 };
-
-uint8_t chain_color(size_t chain) {
-  static const uint8_t colors[] = {kRed, kBlue, kBlack, kRed, kBlue};
-  return colors[chain % 5];
-}
 
 void draw_ground(Image& img, const Camera& cam, double radius) {
   const double step = 0.5, ext = radius * 1.6;

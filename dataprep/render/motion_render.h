@@ -12,6 +12,10 @@
 
 namespace mg {
 
+// The colour of kinematic chain `chain` (HumanML3D / KIT order: right leg, left leg,
+// spine, right arm, left arm): right limbs red, left limbs blue, spine black.
+uint8_t chain_color(size_t chain);
+
 struct RenderOptions {
   int width = 400, height = 400;    // pixels per frame
   double fps = 20;                  // playback rate of the GIF

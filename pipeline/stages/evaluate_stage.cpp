@@ -36,12 +36,16 @@ int run_evaluate_stage(const Config& c, const StageArgs&) {
   job.opts.evaluator = c.in_work_dir(c.evaluate.evaluator);
   job.instruct = c.instruct;
   job.output_dir = output_dir;
+  if (comm->is_root()) job.curves = training_curves_of(c);
   // Stored answers are reused only by a run whose answers would be the same ones.
   if (comm->is_root()) job.fingerprint = stage_fingerprint(make_evaluate_stage(), c);
   broadcast_string(*comm, job.fingerprint);
   EvaluateReport r = run_evaluate(job, *comm);
   if (r.stopped) return kExitStopped;
-  if (comm->is_root()) std::cout << report_markdown(r, "MotionGPT evaluation (" + c.run.name + ")");
+  if (comm->is_root()) {
+    std::cout << report_markdown(r, "MotionGPT evaluation (" + c.run.name + ")");
+    spdlog::info("evaluate: open {}/report.html to watch the samples beside their ground truth", output_dir);
+  }
   return kExitOk;
 }
 

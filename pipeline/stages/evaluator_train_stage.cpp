@@ -9,6 +9,7 @@
 #include "trainer/distributed/communicator.h"
 #include "trainer/evaluator/evaluator_import.h"
 #include "trainer/evaluator/evaluator_trainer.h"
+#include "trainer/training/training_curves.h"
 
 namespace mg {
 
@@ -68,6 +69,7 @@ int run_evaluator_train(const Config& c, const StageArgs& args) {
     spdlog::info("evaluator-train: best step {}; real test motions R-Precision top-1/2/3 {:.3f} / {:.3f} / {:.3f}, "
                  "MM-Dist {:.3f} ({} motions, pools of 32) -> {}", r.best_step, r.test.top1, r.test.top2, r.test.top3,
                  r.test.mm_dist, r.test.items, job.output_dir);
+  if (comm->is_root()) write_training_curves_png(job.output_dir + "/metrics.csv", job.output_dir + "/loss.png");
   return kExitOk;
 }
 
@@ -82,7 +84,7 @@ Stage make_evaluator_train_stage() {
       "text encoders) on the train split's caption pairs, picks the best on val, and writes\n"
       "<work_dir>/<evaluator_train.output>/: evaluator.safetensors, mean.npy, std.npy,\n"
       "word_vectors.npy, words.txt (what evaluate.evaluator reads), report.json (real-motion\n"
-      "R-Precision top-1/2/3 and MM-Dist on val and test), metrics.csv, checkpoints/.\n"
+      "R-Precision top-1/2/3 and MM-Dist on val and test), metrics.csv, loss.png, checkpoints/.\n"
       "Run it as `mpirun -np N motiongpt evaluator-train --config FILE`, or set\n"
       "evaluator_train.ranks. SIGTERM/SIGINT: checkpoint, exit 75; run again to resume.";
   s.in_pipeline = true;

@@ -14,6 +14,7 @@
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/finetune/finetune.h"
+#include "trainer/training/training_curves.h"
 
 
 namespace mg {
@@ -88,7 +89,10 @@ int run_finetune_stage(const Config& c, const StageArgs& args) {
     spdlog::info("finetune: the launcher started {} ranks (finetune.ranks {} applies only to "
                  "self-launch)", comm->size(), c.finetune.ranks);
   FinetuneResult r = run_finetune(make_job(c, args), *comm);
-  if (!r.stopped_by_signal) return kExitOk;
+  if (!r.stopped_by_signal) {
+    if (comm->is_root()) write_training_curves_png(finetune_dir(c) + "/metrics.csv", finetune_dir(c) + "/loss.png");
+    return kExitOk;
+  }
   if (comm->is_root())
     spdlog::warn("finetune: stopped by a signal after step {}, checkpoint saved; run the same command "
                  "again to resume (exit code {})", r.steps_done, kExitStopped);
@@ -105,7 +109,7 @@ Stage make_finetune_stage() {
       "Trains LoRA adapters on finetune.instructions with the frozen model.dir. Run it as\n"
       "`mpirun -np N motiongpt finetune --config FILE` (one rank per device), or set\n"
       "finetune.ranks and it launches mpirun itself. Writes <finetune.output>/: config.yaml,\n"
-      "metrics.csv, checkpoints/step-NNNNNN/ (every finetune.checkpoint_every steps, at the\n"
+      "metrics.csv, loss.png (its curves), checkpoints/step-NNNNNN/ (every finetune.checkpoint_every steps, at the\n"
       "end and on SIGTERM/SIGINT, then exit 75: run again to resume) and adapter/ (PEFT\n"
       "layout) when done.\n"
       "With --resume auto (the default) it continues bit-exactly from the newest valid\n"

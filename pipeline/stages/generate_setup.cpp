@@ -1,7 +1,10 @@
 #include "pipeline/stages/generate_setup.h"
 
+#include <filesystem>
+
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/instruct/answer_layout.h"
+#include "trainer/training/training_curves.h"
 
 namespace mg {
 
@@ -33,6 +36,17 @@ std::vector<std::string> generate_inputs(const Config& c) {
   return {c.in_work_dir(c.model.dir), adapter,
           c.in_work_dir(c.generate.vqvae.empty() ? c.vqvae.weights : c.generate.vqvae),
           c.in_work_dir(c.data.output), c.in_work_dir(c.tokenize.output)};
+}
+
+std::vector<ChartGroup> training_curves_of(const Config& c) {
+  const std::pair<const char*, std::string> files[] = {
+      {"fine-tuning", c.in_work_dir(c.finetune.output) + "/metrics.csv"},
+      {"VQ-VAE", c.in_work_dir(c.vqvae.dir) + "/metrics.csv"},
+      {"evaluator", c.in_work_dir(c.evaluate.evaluator) + "/metrics.csv"}};  // a trained one only
+  std::vector<ChartGroup> groups;
+  for (const auto& [title, path] : files)
+    if (std::filesystem::exists(path)) groups.push_back({title, training_charts(read_metrics_csv(path))});
+  return groups;
 }
 
 }  // namespace mg

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pipeline/config/config.h"
+#include "dataprep/render/html_report.h"
 #include "trainer/generate/generate.h"
 
 namespace mg {
@@ -14,5 +15,8 @@ namespace mg {
 GenerateJob make_generate_job(const Config& c);
 // The files a generation reads (for the stage stamp).
 std::vector<std::string> generate_inputs(const Config& c);
+// The curves of the run's training stages that have a metrics.csv (fine-tuning, VQ-VAE,
+// a trained evaluator), for report.html.
+std::vector<ChartGroup> training_curves_of(const Config& c);
 
 }  // namespace mg

@@ -5,6 +5,7 @@
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/generate/answer_parser.h"
+#include "trainer/generate/generate_report.h"
 #include "trainer/generate/pose_condition.h"
 #include "trainer/generate/sample_writer.h"
 #include "trainer/generate/sharded_generate.h"
@@ -87,7 +88,7 @@ Stage make_generate_stage() {
       "  --from-split              what `pipeline run` makes: generate.samples_per_task samples\n"
       "      per generate.tasks entry from the first generate.split motions, and index.json\n"
       "A flag that does not apply to the chosen mode is an error. Samples go to\n"
-      "<work_dir>/<generate.output>/<name>/. Under `mpirun -np N` (or with generate.ranks)\n"
+      "<work_dir>/<generate.output>/<name>/, report.html plays them all. Under `mpirun -np N` (or with generate.ranks)\n"
       "the ranks share the prompts; every sample is the one of a single process.";
   s.in_pipeline = true;
   s.sections = {"model", "generate", "vqvae", "instruct"};
@@ -121,7 +122,11 @@ Stage make_generate_stage() {
                                              c.generate, c.instruct, job.seed)
                              : cli_prompts(job, a);
     const std::vector<Json> index = generate_sharded(job, prompts, *comm);
-    if (mode == "from-split" && comm->is_root()) write_sample_index(job.output_dir, index);
+    if (comm->is_root()) {
+      if (mode == "from-split") write_sample_index(job.output_dir, index);
+      write_generate_report(job.output_dir, index, skeleton_by_name(job.skeleton), job.fps, training_curves_of(c));
+      spdlog::info("generate: {} sample(s); open {}/report.html to watch them", index.size(), job.output_dir);
+    }
     return 0;
   };
   return s;

@@ -129,6 +129,10 @@ int run_pipeline(const Config& config, const PipelineRange& range) {
     spdlog::info("[{}/{}] {}: done in {:.1f} s", i + 1, stages.size(), s.name, secs);
   }
   if (ran == 0) spdlog::info("pipeline: everything is up to date, nothing to do");
+  // Where a user looks first: the pages that play the motions beside the numbers.
+  for (const std::string& page : {config.in_work_dir(config.evaluate.output) + "/report.html",
+                                  config.in_work_dir(config.generate.output) + "/report.html"})
+    if (std::filesystem::exists(page)) spdlog::info("pipeline: open {} in a browser", page);
   spdlog::debug("pipeline: {} input files read and hashed", FileDigestCache::process().files_hashed());
   return 0;
 }

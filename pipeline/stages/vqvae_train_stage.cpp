@@ -1,5 +1,6 @@
 #include "core/error.h"
 #include "pipeline/stages/stage_list.h"
+#include "trainer/training/training_curves.h"
 #include "trainer/vqvae/vqvae_trainer.h"
 
 namespace mg {
@@ -29,7 +30,7 @@ Stage make_vqvae_train_stage() {
   s.usage =
       "Trains the T2M-GPT motion VQ-VAE (sizes in vqvae.model) on random windows of the\n"
       "train split of data.output, normalized with its /mean and /std. Writes\n"
-      "<work_dir>/<vqvae.dir>/{metrics.csv, checkpoints/step-N/, LATEST} and the final\n"
+      "<work_dir>/<vqvae.dir>/{metrics.csv, loss.png, checkpoints/step-N/, LATEST} and the final\n"
       "weights with the reference names at vqvae.weights. Validation (val split) reports\n"
       "feature reconstruction error, MPJPE in metres, codebook usage and perplexity.\n"
       "vqvae.train.vel_loss: velocity (default; SmoothL1 of frame differences) or\n"
@@ -63,6 +64,7 @@ Stage make_vqvae_train_stage() {
     }
     spdlog::info("vqvae-train: steps {}..{}, last loss {:.4f}, val MPJPE {:.4f} m, codebook usage {:.1f}%",
                  r.first_step, r.last_step, r.last_loss, r.val.mpjpe_m, 100 * r.val.usage);
+    write_training_curves_png(job.dir + "/metrics.csv", job.dir + "/loss.png");
     return kExitOk;
   };
   return s;

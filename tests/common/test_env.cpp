@@ -121,6 +121,10 @@ CommandResult run_python(const std::string& code) {
   return r;
 }
 
+CommandResult check_report_in_browser(const std::string& report, const std::string& args) {
+  return run_command(python_exe() + " " + source_dir() + "/tests/browser/check_report.py '" + report + "' " + args);
+}
+
 bool python_has(const std::string& modules) {
   return run_command(python_exe() + " -c 'import " + modules + "'").exit_code == 0;
 }

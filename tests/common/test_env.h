@@ -53,6 +53,9 @@ std::string python_exe();
 CommandResult run_python(const std::string& code);
 // True if python3 can import all the given modules (e.g. "numpy,h5py").
 bool python_has(const std::string& modules);
+// Opens `report` (a report.html) in headless Chromium with tests/browser/check_report.py
+// and its flags `args` (already shell-quoted); exit code 0 when every check passed.
+CommandResult check_report_in_browser(const std::string& report, const std::string& args = "");
 
 }  // namespace mg::test
 

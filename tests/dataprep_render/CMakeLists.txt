@@ -1,1 +1,1 @@
-mg_test(test_dataprep_render LABELS unit DEPS mg_dataprep_render mg_dataprep_npy)
+mg_test(test_dataprep_render LABELS unit DEPS mg_dataprep_render mg_dataprep_npy mg_dataprep_motion)

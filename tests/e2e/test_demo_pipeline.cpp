@@ -1,5 +1,5 @@
 // `motiongpt pipeline run configs/demo.yaml` end to end: every stage's output opens in
-// its own ecosystem's tools (h5py, numpy, Pillow), the renders are valid images, a
+// its own ecosystem's tools (h5py, numpy, Pillow, Chromium), the renders are valid images, a
 // second run skips every stage, and the report shows what the demo must: the trained
 // evaluator ranks real motions well, text is followed (R-Precision against real motions,
 // FID against random codes) and the initial and last poses are honoured; evaluate on 2
@@ -51,6 +51,23 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
       "print(json.dumps(r['pose_consistency']))\n");
   ASSERT_EQ(check.exit_code, 0) << check.output;
   EXPECT_TRUE(std::filesystem::exists(work + "/evaluate/report.md"));
+
+  // What a user opens first: the curves as PNG, and both report.html pages in a real
+  // browser (no console error or request, a player that advances and seeks back, the
+  // first sample's joints as in its joints.npy), each under 5 MB.
+  auto curves = test::run_python("from PIL import Image\nw = '" + work + "'\n"
+                                 "for d in ('finetune', 'vqvae', 'evaluator'):\n"
+                                 "    im = Image.open(w + '/' + d + '/loss.png'); im.load(); assert im.size[0] == 640, im.size\n");
+  EXPECT_EQ(curves.exit_code, 0) << curves.output;
+  Json index = Json::parse(read_file(work + "/generate/index.json"), "index.json");
+  const std::string first_sample = index.as_array().at(0).at("dir").as_string();
+  const std::string first_joints = first_sample + "/joints.npy";  // the work dir is absolute here
+  auto generate_page = test::check_report_in_browser(work + "/generate/report.html",
+                                                     "--max-bytes 5000000 --joints 0 0 '" + first_joints + "'");
+  EXPECT_EQ(generate_page.exit_code, 0) << generate_page.output;
+  auto evaluate_page = test::check_report_in_browser(work + "/evaluate/report.html", "--max-bytes 5000000");
+  EXPECT_EQ(evaluate_page.exit_code, 0) << evaluate_page.output;
+  RecordProperty("report_html_bytes", std::to_string(std::filesystem::file_size(work + "/evaluate/report.html")));
 
   // The paper's two claims on the demo's seed (docs/method.md#evaluation), as far as the
   // demo meets them: each check fails for a model that ignores its text or its initial or

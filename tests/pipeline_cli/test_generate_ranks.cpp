@@ -1,8 +1,9 @@
 // `generate` on 2 ranks makes the samples of 1 rank: the pipeline's --from-split mode
 // with generate.ranks 2 (the stage launches mpirun itself) against generate.ranks 1 —
 // the same index.json entries in the same order, the same answers and the same code
-// files (rank 0 makes only its own share, so every second sample is rank 1's); and a --text prompt on 2 ranks (one rank has no
-// prompt) still makes its sample.
+// files (rank 0 makes only its own share, so every second sample is rank 1's) and the
+// same report.html, which plays in a browser; and a --text prompt on 2 ranks (one rank
+// has no prompt) still makes its sample.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -46,6 +47,18 @@ TEST(GenerateRanks, TwoRanksMakeTheSamplesOfOne) {
       EXPECT_EQ(read_file(b.at("dir").as_string() + "/codes.npy"), read_file(a.at("dir").as_string() + "/codes.npy"))
           << name;
   }
+
+  // report.html is made from the written samples: the same page whichever rank wrote them,
+  // and it plays in a browser with the joints of its first decoded sample.
+  EXPECT_EQ(read_file(work + "/two/report.html"), read_file(work + "/generate/report.html"));
+  for (size_t i = 0; i < one.size(); ++i)
+    if (one.as_array()[i].at("codes").as_int() > 0) {
+      const auto page = test::check_report_in_browser(work + "/two/report.html",
+                                                      "--joints " + std::to_string(i) + " 0 '" + work + "/two/" +
+                                                          one.as_array()[i].at("name").as_string() + "/joints.npy'");
+      EXPECT_EQ(page.exit_code, 0) << page.output;
+      break;
+    }
 
   r = test::run_command(test::motiongpt_bin() + " generate " + cfg +
                         " --text 'a person walks.' --name walk --set generate.ranks=2 --set generate.output=text 2>&1");

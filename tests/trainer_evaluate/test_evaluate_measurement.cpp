@@ -3,7 +3,9 @@
 //     floor exactly (same frames, same windows) and close the whole gap to it;
 //   - answers that ignore the condition (the text-only answer for every prompt) close
 //     none of it, and reproduce the condition only by chance;
-//   - the evaluator rows: the text-only row of copied codes equals the VQ-VAE row exactly.
+//   - the evaluator rows: the text-only row of copied codes equals the VQ-VAE row exactly;
+//   - report.html's samples: the ground truth beside the answers, condition frames and
+//     codes marked where the prompt's condition lies.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -17,6 +19,8 @@
 #include "tests/common/test_env.h"
 #include "trainer/evaluate/condition_match.h"
 #include "trainer/evaluate/evaluate.h"
+#include "dataprep/motion/recovery.h"
+#include "dataprep/motion/skeleton.h"
 #include "trainer/evaluate/report.h"
 #include "trainer/evaluator/evaluator_trainer.h"
 #include "trainer/evaluator/text_motion_evaluator.h"
@@ -128,6 +132,42 @@ TEST(EvaluateMeasurement, CopiedGroundTruthReachesTheFloorExactly) {
   EXPECT_FALSE(r.evaluator_note.empty());
 }
 
+TEST(EvaluateMeasurement, ReportSamplesPlayTheGroundTruthBesideTheAnswersWithTheConditionMarked) {
+  Fixture f(6);
+  StubAnswers stub(f.items, false);
+  const EvaluateReport r = evaluate_answers(f.in, stub, f.opts, f.instruct);
+  ASSERT_EQ(r.samples.size(), 3u * 3u);  // report_samples (3) items x the pose tasks
+  for (size_t k = 0; k < r.samples.size(); ++k) {
+    const SampleAnswer& s = r.samples[k];
+    const EvalItem& item = f.items[k / 3];
+    ASSERT_EQ(s.figures.size(), 3u);
+    EXPECT_EQ(s.figures[0].label, "ground truth");
+    EXPECT_EQ(s.figures[0].joints, recover_from_ric(item.raw.data(), item.frames, kDim)) << k;
+    EXPECT_EQ(s.figures[1].frames, item.frames);  // the copied codes decode to the same length
+    EXPECT_EQ(s.figures[0].contacts.size(), size_t(item.frames));
+    EXPECT_TRUE(s.figures[2].condition_frames.empty());  // text-only: no condition
+    // The ground-truth frames of the condition are frames the answer shows it at.
+    const std::vector<int64_t>& truth = s.figures[0].condition_frames;
+    const std::vector<int64_t>& shown = s.figures[1].condition_frames;
+    ASSERT_FALSE(truth.empty()) << s.task;
+    for (int64_t fr : truth) EXPECT_NE(std::find(shown.begin(), shown.end(), fr), shown.end()) << s.task << " " << fr;
+    if (s.task == "init") EXPECT_EQ(truth, (std::vector<int64_t>{0, 1, 2, 3}));
+    if (s.task == "last") EXPECT_EQ(truth.back(), item.frames - 1);
+    if (s.task == "key") EXPECT_EQ(truth.size(), 4 * s.condition.size());
+  }
+  const HtmlReport page = report_page(r, {&humanml3d_skeleton(), 20, {}});
+  ASSERT_EQ(page.samples.size(), r.samples.size());
+  for (const ReportSample& s : page.samples) {
+    const size_t marked = size_t(std::count(s.condition_code.begin(), s.condition_code.end(), true));
+    EXPECT_EQ(marked, s.condition.size()) << s.task;
+    if (s.task == "init") EXPECT_TRUE(s.condition_code.front());
+    if (s.task == "last") EXPECT_TRUE(s.condition_code.back());
+  }
+  EXPECT_EQ(page.tables.size(), 3u);  // generation (the evaluator's note), pose conditions, samples
+  write_report(f.dir / "with_page", r, {&humanml3d_skeleton(), 20, {}});
+  EXPECT_TRUE(std::filesystem::exists(f.dir / "with_page/report.html"));
+}
+
 TEST(EvaluateMeasurement, IgnoredConditionsCloseNothing) {
   Fixture f(10);
   StubAnswers stub(f.items, true);
@@ -208,7 +248,7 @@ struct ResumeFixture : Fixture {
     opts.diversity_pairs = 20;
   }
   std::string report_json(const EvaluateReport& r, const std::string& name) {
-    write_report(dir / name, r);
+    write_report(dir / name, r, {});
     return read_file(dir / name + "/report.json");
   }
 };

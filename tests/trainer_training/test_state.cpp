@@ -1,7 +1,9 @@
 // Trainer state, resume policy and metrics.csv: exact round trips, strict reads, the
-// refusal that names the changed setting, and the resume-time cut of metrics rows.
+// refusal that names the changed setting, the resume-time cut of metrics rows, and the
+// curves drawn from the file (loss.png, opened by Pillow).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -12,6 +14,7 @@
 #include "trainer/training/metrics_csv.h"
 #include "trainer/training/resume.h"
 #include "trainer/training/trainer_state.h"
+#include "trainer/training/training_curves.h"
 
 namespace mg {
 namespace {
@@ -109,6 +112,65 @@ TEST(MetricsCsv, ResumeCutsRowsAfterTheCheckpoint) {
   // Other columns (another recipe version): the file starts over rather than mixing.
   { MetricsCsv log(path, {"step", "loss"}, 4); }
   EXPECT_EQ(read_file(path), "step,loss\n");
+}
+
+TEST(MetricsCsv, ReadsBackWhatTheWriterWroteAndNamesABadCell) {
+  test::TempDir tmp;
+  const std::string path = tmp / "metrics.csv";
+  {
+    MetricsCsv log(path, {"step", "loss", "val_loss", "lr"}, -1);
+    log.append({1.0, 2.5, std::nullopt, 1e-4});
+    log.append({2.0, 2.25, 2.125, 2e-4});
+  }
+  { std::ofstream(path, std::ios::app) << "3,2.0"; }  // torn by SIGKILL: not a row
+  const MetricsTable t = read_metrics_csv(path);
+  EXPECT_EQ(t.columns, (std::vector<std::string>{"step", "loss", "val_loss", "lr"}));
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.column("loss"), (std::vector<double>{2.5, 2.25}));
+  EXPECT_TRUE(std::isnan(t.column("val_loss")[0]));
+  EXPECT_EQ(t.column("val_loss")[1], 2.125);
+  EXPECT_TRUE(t.column("absent").empty());
+
+  write_file_atomically(path, "step,loss\n1,0.5\n2,x1\n");
+  try {
+    read_metrics_csv(path);
+    FAIL() << "a bad cell was read";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("loss"), std::string::npos) << m;
+    EXPECT_NE(m.find("x1"), std::string::npos) << m;
+  }
+  write_file_atomically(path, "step,loss\n1,0.5,7\n");
+  EXPECT_THROW(read_metrics_csv(path), Error);
+  write_file_atomically(path, "loss,step\n");
+  EXPECT_THROW(read_metrics_csv(path), Error);
+}
+
+TEST(TrainingCurves, OneChartPerQuantityWithValuesAndAPngPillowOpens) {
+  test::TempDir tmp;
+  const std::string path = tmp / "metrics.csv";
+  {
+    MetricsCsv log(path, {"step", "loss", "val_loss", "lr", "grad_norm", "val_reproduced"}, -1);
+    for (int s = 1; s <= 40; ++s)
+      log.append({double(s), 3.0 / s, s % 10 == 0 ? std::optional<double>(3.5 / s) : std::nullopt, 1e-3 * s / 40,
+                  1.0 + 0.1 * (s % 3), std::nullopt});
+  }
+  const std::vector<Chart> charts = training_charts(read_metrics_csv(path));
+  ASSERT_EQ(charts.size(), 3u);  // loss + val_loss, learning rate, gradient norm; no empty chart
+  EXPECT_EQ(charts[0].title, "loss");
+  ASSERT_EQ(charts[0].series.size(), 2u);
+  EXPECT_EQ(charts[0].series[1].name, "val_loss");
+  EXPECT_EQ(charts[0].series[1].y[9], 0.35);
+  EXPECT_EQ(charts[1].title, "learning rate");
+  EXPECT_EQ(charts[2].title, "gradient norm");
+  write_training_curves_png(path, tmp / "loss.png");
+  MG_REQUIRE_PYTHON("PIL");
+  auto r = test::run_python("from PIL import Image\nim = Image.open('" + tmp / "loss.png" + "')\n"
+                            "assert im.size == (640, 720), im.size\n"
+                            "px = im.convert('RGB').getdata()\n"
+                            "assert (40, 80, 215) in set(px) and (245, 150, 20) in set(px)\n");  // both series drawn
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/motion/normalization.h"
+#include "dataprep/motion/recovery.h"
 #include "trainer/distributed/run_agreed.h"
 #include "trainer/evaluate/condition_match.h"
 #include "trainer/evaluate/pose_consistency.h"
@@ -22,6 +23,7 @@
 #include "trainer/evaluator/evaluator_trainer.h"
 #include "trainer/evaluator/metrics.h"
 #include "trainer/evaluator/text_motion_evaluator.h"
+#include "trainer/generate/sample_writer.h"
 #include "trainer/training/stop_signal.h"
 #include "trainer/runtime/device.h"
 #include "trainer/vqvae/decode.h"
@@ -61,6 +63,35 @@ PoseError task_error(TaskKind task, const FeatureSeq& gen, const FeatureSeq& gt,
     case TaskKind::T2M: break;
   }
   throw internal_error("no pose error for t2m");
+}
+
+// A motion of report.html from feature rows (frames, D) in feature units.
+ReportFigure report_figure(const std::string& label, const std::vector<float>& raw, int64_t frames, int dim,
+                           std::vector<int64_t> condition_frames) {
+  ReportFigure f;
+  f.label = label;
+  f.frames = frames;
+  f.joints = recover_from_ric(raw.data(), frames, dim);
+  f.contacts = contact_bits(raw.data(), frames, dim);
+  f.condition_frames = std::move(condition_frames);
+  return f;
+}
+
+// The ground-truth frames a prompt's condition was taken from.
+std::vector<int64_t> truth_condition_frames(const EvalPrompt& p, int64_t codes, int d) {
+  std::vector<int64_t> windows;
+  const int64_t n = int64_t(p.prompt.condition.size());
+  switch (p.prompt.task) {
+    case TaskKind::Init: for (int64_t w = 0; w < std::min(n, codes); ++w) windows.push_back(w); break;
+    case TaskKind::Last: for (int64_t w = std::max<int64_t>(0, codes - n); w < codes; ++w) windows.push_back(w); break;
+    case TaskKind::Inbetween: if (codes > 0) windows = {0, codes - 1}; break;
+    case TaskKind::Key: windows = p.key_positions; break;
+    case TaskKind::T2M: break;
+  }
+  std::vector<int64_t> frames;
+  for (int64_t w : windows)
+    for (int u = 0; u < d; ++u) frames.push_back(w * d + u);
+  return frames;
 }
 
 std::string row_name(TaskKind t) {
@@ -251,8 +282,18 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
         hit[k].push_back(ok ? 1.0 : 0.0);
         acc[k].failures += !a.parsed;
         acc[k].failures_text += !answers[i * stride].parsed;
-        if (rep == 0 && int64_t(i) < o.report_samples)
-          report.samples.push_back({task_name(tasks[k]), p.prompt.text, p.prompt.condition, a.codes, items[i].codes, ok});
+        if (rep == 0 && int64_t(i) < o.report_samples) {
+          SampleAnswer s{task_name(tasks[k]), p.prompt.text, p.prompt.condition, a.codes, items[i].codes, ok, a.parsed, {}};
+          const int64_t codes = int64_t(items[i].codes.size());
+          const int d = codes > 0 ? int(items[i].frames / codes) : 4;
+          s.figures.push_back(report_figure("ground truth", items[i].raw, items[i].frames, dim,
+                                            truth_condition_frames(p, codes, d)));
+          const std::vector<int64_t> shown = codes_or_fallback(a, in.max_codes);
+          s.figures.push_back(report_figure("with the condition", g.raw, g.frames, dim,
+                                            condition_frames(tasks[k], shown, p.prompt.condition, d)));
+          s.figures.push_back(report_figure("text-only", text.raw, text.frames, dim, {}));
+          report.samples.push_back(std::move(s));
+        }
       }
     }
     for (size_t k = 0; k < tasks.size(); ++k) {
@@ -383,7 +424,7 @@ EvaluateReport run_evaluate(const EvaluateJob& job, Communicator& comm) {
     return report;
   }
   if (comm.is_root()) {
-    write_report(job.output_dir, report);
+    write_report(job.output_dir, report, {&skeleton_by_name(job.generate.skeleton), job.generate.fps, job.curves});
     store.remove_all();
   }
   return report;

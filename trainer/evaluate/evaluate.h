@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "dataprep/instruct/instruct_options.h"
+#include "dataprep/render/html_report.h"
 #include "trainer/evaluate/answer_source.h"
 #include "trainer/evaluate/answer_store.h"
 #include "trainer/evaluate/evaluate_items.h"
@@ -34,6 +35,8 @@ struct EvaluateJob {
   EvaluateOptions opts;
   InstructOptions instruct;     // condition sizes (init/last codes, key counts)
   std::string output_dir;
+  // Training curves shown in report.html.
+  std::vector<ChartGroup> curves;
   // What the answers depend on (the stage's fingerprint): finished parts are kept in
   // <output_dir>/partial/ under it, and a run with the same one continues from them.
   std::string fingerprint;
@@ -66,6 +69,10 @@ struct SampleAnswer {
   std::string task, caption;
   std::vector<int64_t> condition, answer, truth;
   bool reproduced = false;
+  bool parsed = true;
+  // For report.html: the ground truth (its condition frames marked), the answer with the
+  // condition, and the text-only answer to the same caption.
+  std::vector<ReportFigure> figures;
 };
 
 struct EvaluateReport {

@@ -9,7 +9,7 @@
 namespace mg {
 
 struct EvaluateOptions {
-  std::string output = "evaluate";     // report.md, report.json (relative to run.work_dir)
+  std::string output = "evaluate";     // report.md, report.json, report.html (relative to run.work_dir)
   std::string split = "test";
   int64_t max_items = 0;               // test motions evaluated (0 = all)
   // Pose tasks measured beside text-only (t2m is always measured): each is also asked

@@ -58,66 +58,126 @@ Json value_json(const MetricValue& v) {
 
 }  // namespace
 
-std::string report_markdown(const EvaluateReport& r, const std::string& title) {
+std::vector<ReportTable> report_tables(const EvaluateReport& r) {
   const int reps = int(r.repeats);
-  std::string md = "# " + title + "\n\n" + std::to_string(r.items) + " " + r.split + " motions, " + std::to_string(r.repeats) +
-                   " repeat(s)" + (reps > 1 ? "; values are mean ± 95% interval over repeats" : "") + ".\n\n";
-  md += "## Text-to-motion and pose-conditioned generation (paper Tables 1-2)\n\n";
+  std::vector<ReportTable> tables;
+  ReportTable motions{"Text-to-motion and pose-conditioned generation (paper Tables 1-2)", "", {}, {}};
   if (r.rows.empty()) {
-    md += r.evaluator_note + "\n\n";
+    motions.note = r.evaluator_note;
   } else {
-    md += "| motions | FID ↓ | R-Precision top-1 ↑ | top-2 ↑ | top-3 ↑ | MM-Dist ↓ | Diversity | MultiModality | "
-          "paper: FID / MM-Dist / Diversity |\n|---|---|---|---|---|---|---|---|---|\n";
+    motions.header = {"motions", "FID ↓", "R-Precision top-1 ↑", "top-2 ↑", "top-3 ↑", "MM-Dist ↓", "Diversity",
+                      "MultiModality", "paper: FID / MM-Dist / Diversity"};
     for (const MotionRow& row : r.rows) {
-      md += "| " + row.name;
+      std::vector<std::string> cells = {row.name};
       for (const char* c : kColumns) {
         auto it = row.metrics.find(c);
-        md += " | " + (it == row.metrics.end() ? std::string("–") : fmt(it->second, reps));
+        cells.push_back(it == row.metrics.end() ? std::string("–") : fmt(it->second, reps));
       }
       std::string paper = "–";
       for (const auto& p : kPaperRows)
         if (row.name == p.row) paper = p.values;
-      md += " | " + paper + " |\n";
+      cells.push_back(paper);
+      motions.rows.push_back(cells);
     }
-    md += "\nReference rows: the real motions (the evaluator's ceiling; no FID, they are its reference), the "
-          "VQ-VAE's reconstruction of their codes (the best a code sequence can do), and motions decoded from "
-          "uniformly random codes (what ignoring the text gives). R-Precision in pools of " +
-          std::to_string(r.pool) + ". The paper's "
-          "numbers are MotionGPT-13B on HumanML3D with the released evaluator: compare directions, not "
-          "values.\n\n";
+    motions.note = "Reference rows: the real motions (the evaluator's ceiling; no FID, they are its reference), the "
+                   "VQ-VAE's reconstruction of their codes (the best a code sequence can do), and motions decoded from "
+                   "uniformly random codes (what ignoring the text gives). R-Precision in pools of " +
+                   std::to_string(r.pool) + ". The paper's numbers are MotionGPT-13B on HumanML3D with the released "
+                   "evaluator: compare directions, not values.";
   }
-  md += "## Pose conditions (paper Table 5)\n\n"
-        "| task | condition reproduced | Recon text-only | Recon + condition | change | paper change | VQ floor | "
-        "gap closed | Vel text-only | Vel + condition | unparsed (cond / text) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  tables.push_back(motions);
+  ReportTable poses{"Pose conditions (paper Table 5)", "", {"task", "condition reproduced", "Recon text-only",
+                    "Recon + condition", "change", "paper change", "VQ floor", "gap closed", "Vel text-only",
+                    "Vel + condition", "unparsed (cond / text)"}, {}};
   for (const TaskConsistency& t : r.tasks) {
     char change[32];
     std::snprintf(change, sizeof change, "%+.0f%%", t.recon_text.mean > 0 ? 100.0 * (t.recon.mean / t.recon_text.mean - 1) : 0.0);
     std::string paper = "–";
     for (const auto& p : kPaperDrops)
       if (t.task == p.task) paper = p.drop;
-    md += "| " + t.task + " | " + percent(t.reproduced, reps) + " | " + fmt(t.recon_text, reps) + " | " +
-          fmt(t.recon, reps) + " | " + change + " | " + paper + " | " + fmt(t.recon_vq, reps) + " | " +
-          percent(t.gap_closed, reps) + " | " + fmt(t.vel_text, reps) + " | " + fmt(t.vel, reps) + " | " +
-          std::to_string(t.parse_failures) + " / " + std::to_string(t.parse_failures_text) + " |\n";
+    poses.rows.push_back({t.task, percent(t.reproduced, reps), fmt(t.recon_text, reps), fmt(t.recon, reps), change, paper,
+                          fmt(t.recon_vq, reps), percent(t.gap_closed, reps), fmt(t.vel_text, reps), fmt(t.vel, reps),
+                          std::to_string(t.parse_failures) + " / " + std::to_string(t.parse_failures_text)});
   }
-  md += "\nRecon / Vel: mean distance of the condition's frames to the generated ones in the normalized feature "
-        "space (init: the first 4 frames, last: the last 4, key: each key code's frames against the nearest "
-        "generated code window). Gap closed = (Recon text-only - Recon + condition) / (Recon text-only - VQ "
-        "floor). Condition reproduced: init answers start with the given codes, last answers end with them, key "
-        "answers contain them in order.\n";
+  poses.note = "Recon / Vel: mean distance of the condition's frames to the generated ones in the normalized feature "
+               "space (init: the first 4 frames, last: the last 4, key: each key code's frames against the nearest "
+               "generated code window). Gap closed = (Recon text-only - Recon + condition) / (Recon text-only - VQ "
+               "floor). Condition reproduced: init answers start with the given codes, last answers end with them, key "
+               "answers contain them in order.";
+  tables.push_back(poses);
   if (!r.samples.empty()) {
-    md += "\n## Sample answers (first repeat)\n\n| task | caption | condition | answer | ground truth | reproduced |\n"
-          "|---|---|---|---|---|---|\n";
+    ReportTable samples{"Sample answers (first repeat)", "", {"task", "caption", "condition", "answer", "ground truth",
+                        "reproduced"}, {}};
     for (const SampleAnswer& s : r.samples)
-      md += "| " + s.task + " | " + s.caption + " | " + codes_text(s.condition) + " | " + codes_text(s.answer) + " | " +
-            codes_text(s.truth) + " | " + (s.reproduced ? "yes" : "no") + " |\n";
+      samples.rows.push_back({s.task, s.caption, codes_text(s.condition), codes_text(s.answer), codes_text(s.truth),
+                              s.reproduced ? "yes" : "no"});
+    tables.push_back(samples);
   }
-  md += "\nMade by " + build_version() + ".\n";
+  return tables;
+}
+
+std::string report_markdown(const EvaluateReport& r, const std::string& title) {
+  const int reps = int(r.repeats);
+  std::string md = "# " + title + "\n\n" + std::to_string(r.items) + " " + r.split + " motions, " + std::to_string(r.repeats) +
+                   " repeat(s)" + (reps > 1 ? "; values are mean ± 95% interval over repeats" : "") + ".\n\n";
+  for (const ReportTable& t : report_tables(r)) {
+    md += "## " + t.title + "\n\n";
+    if (!t.header.empty()) {
+      std::string rule;
+      for (const std::string& h : t.header) md += "| " + h + " ", rule += "|---";
+      md += "|\n" + rule + "|\n";
+      for (const auto& row : t.rows) {
+        for (const std::string& cell : row) md += "| " + cell + " ";
+        md += "|\n";
+      }
+      md += "\n";
+    }
+    if (!t.note.empty()) md += t.note + "\n\n";
+  }
+  md += "Made by " + build_version() + ".\n";
   return md;
 }
 
-void write_report(const std::string& dir, const EvaluateReport& r) {
+HtmlReport report_page(const EvaluateReport& r, const ReportPageInputs& page) {
+  HtmlReport h;
+  h.title = "MotionGPT evaluation";
+  h.subtitle = "Made by " + build_version() + ".";
+  const int reps = int(r.repeats);
+  h.notes = {std::to_string(r.items) + " " + r.split + " motions, " + std::to_string(r.repeats) + " repeat(s)" +
+             (reps > 1 ? "; values are mean ± 95% interval over repeats" : "") +
+             ". Each sample plays the ground truth, the answer with the condition and the text-only answer to "
+             "the same caption, in sync; orange marks the condition's frames."};
+  h.skeleton = page.skeleton;
+  h.fps = page.fps;
+  h.tables = report_tables(r);
+  h.curves = page.curves;
+  for (const SampleAnswer& s : r.samples) {
+    ReportSample rs;
+    rs.name = s.task + " " + std::to_string(h.samples.size() + 1);
+    rs.task = s.task;
+    rs.caption = s.caption;
+    rs.parsed = s.parsed;
+    if (!s.parsed) rs.error = "the answer did not parse; the figure decodes the reference's fallback";
+    rs.codes = s.answer;
+    rs.condition = s.condition;
+    std::vector<bool> marks(s.answer.size(), false);
+    const size_t n = s.condition.size();
+    if (s.task == "init" || s.task == "inbetween")
+      for (size_t i = 0; i < std::min(n, marks.size()); ++i) marks[i] = marks[i] || s.answer[i] == s.condition[i];
+    if (s.task == "last")
+      for (size_t i = 0; i < std::min(n, marks.size()); ++i)
+        marks[marks.size() - 1 - i] = s.answer[marks.size() - 1 - i] == s.condition[n - 1 - i];
+    if (s.task == "key")  // the key codes where the answer holds them in order
+      for (size_t i = 0, k = 0; i < marks.size() && k < n; ++i)
+        if (s.answer[i] == s.condition[k]) marks[i] = true, ++k;
+    rs.condition_code = marks;
+    rs.figures = s.figures;
+    h.samples.push_back(std::move(rs));
+  }
+  return h;
+}
+
+void write_report(const std::string& dir, const EvaluateReport& r, const ReportPageInputs& page) {
   make_dirs(dir);
   Json j = Json::object();
   j["format"] = "motiongpt.evaluate_report";
@@ -176,6 +236,7 @@ void write_report(const std::string& dir, const EvaluateReport& r) {
   j["motiongpt_version"] = build_version();
   write_file_atomically(dir + "/report.json", j.dump(2) + "\n");
   write_file_atomically(dir + "/report.md", report_markdown(r, "MotionGPT evaluation"));
+  if (page.skeleton) write_html_report(dir + "/report.html", report_page(r, page));
 }
 
 }  // namespace mg

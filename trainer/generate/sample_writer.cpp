@@ -13,13 +13,18 @@
 namespace mg {
 
 std::vector<int64_t> condition_frames(const SampleResult& r, int d) {
+  return condition_frames(r.prompt.task, r.codes, r.prompt.condition, d);
+}
+
+std::vector<int64_t> condition_frames(TaskKind task, const std::vector<int64_t>& codes,
+                                      const std::vector<int64_t>& condition, int d) {
   std::vector<int64_t> frames;
-  const int64_t windows = int64_t(r.codes.size());
-  const int64_t n = int64_t(r.prompt.condition.size());
+  const int64_t windows = int64_t(codes.size());
+  const int64_t n = int64_t(condition.size());
   auto add_window = [&](int64_t w) {
     for (int u = 0; u < d; ++u) frames.push_back(w * d + u);
   };
-  switch (r.prompt.task) {
+  switch (task) {
     case TaskKind::T2M: break;
     case TaskKind::Init:
       for (int64_t w = 0; w < std::min(n, windows); ++w) add_window(w);
@@ -32,8 +37,7 @@ std::vector<int64_t> condition_frames(const SampleResult& r, int d) {
       break;
     case TaskKind::Key:
       for (int64_t w = 0; w < windows; ++w)
-        if (std::find(r.prompt.condition.begin(), r.prompt.condition.end(), r.codes[size_t(w)]) !=
-            r.prompt.condition.end())
+        if (std::find(condition.begin(), condition.end(), codes[size_t(w)]) != condition.end())
           add_window(w);
       break;
   }

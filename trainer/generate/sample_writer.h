@@ -17,8 +17,11 @@ Json sample_index_entry(const SampleResult& r);
 // <output_dir>/index.json, the entries in order, written atomically.
 void write_sample_index(const std::string& output_dir, const std::vector<Json>& entries);
 
-// Frames of the generated motion that show the pose condition: the first / last
-// windows for init / last / inbetween, and every window whose code is a key code.
+// Frames of a generated motion (its codes in time order) that show the pose condition:
+// the first / last windows for init / last / inbetween, and every window whose code is
+// a key code.
+std::vector<int64_t> condition_frames(TaskKind task, const std::vector<int64_t>& codes,
+                                      const std::vector<int64_t>& condition, int downsample);
 std::vector<int64_t> condition_frames(const SampleResult& r, int downsample);
 
 }  // namespace mg

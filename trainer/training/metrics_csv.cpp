@@ -73,4 +73,59 @@ void MetricsCsv::append(const std::vector<std::optional<double>>& values) {
   file_->write(line);
 }
 
+std::vector<double> MetricsTable::column(const std::string& name) const {
+  std::vector<double> v;
+  for (size_t c = 0; c < columns.size(); ++c)
+    if (columns[c] == name)
+      for (const auto& row : rows) v.push_back(row[c]);
+  return v;
+}
+
+MetricsTable read_metrics_csv(const std::string& path) {
+  const std::string text = read_file(path);
+  MetricsTable t;
+  auto cells_of = [](const std::string& line) {
+    std::vector<std::string> cells(1);
+    for (char ch : line) {
+      if (ch == ',') cells.emplace_back();
+      else cells.back() += ch;
+    }
+    return cells;
+  };
+  size_t pos = 0;
+  int64_t line_no = 0;
+  while (pos < text.size()) {
+    const size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) break;  // torn last line
+    const std::string line = text.substr(pos, nl - pos);
+    pos = nl + 1;
+    ++line_no;
+    if (line_no == 1) {
+      t.columns = cells_of(line);
+      if (t.columns.empty() || t.columns[0] != "step")
+        throw bad_input("the header does not start with 'step'").file(path).row(0);
+      continue;
+    }
+    const std::vector<std::string> cells = cells_of(line);
+    if (cells.size() != t.columns.size())
+      throw bad_input(std::to_string(cells.size()) + " cells for " + std::to_string(t.columns.size()) + " columns")
+          .file(path).row(line_no - 2);
+    std::vector<double> row;
+    for (size_t c = 0; c < cells.size(); ++c) {
+      if (cells[c].empty()) {
+        row.push_back(NAN);
+        continue;
+      }
+      char* end = nullptr;
+      const double v = std::strtod(cells[c].c_str(), &end);
+      if (end != cells[c].c_str() + cells[c].size())
+        throw bad_input("'" + cells[c] + "' is not a number").file(path).field(t.columns[c]).row(line_no - 2);
+      row.push_back(v);
+    }
+    t.rows.push_back(std::move(row));
+  }
+  if (t.columns.empty()) throw bad_input("no header line").file(path);
+  return t;
+}
+
 }  // namespace mg

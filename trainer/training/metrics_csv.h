@@ -39,4 +39,16 @@ class MetricsCsv {
   std::unique_ptr<FileWriter> file_;
 };
 
+// A metrics.csv as read back (for curves): the header's columns and one row of values
+// per line, NaN for an empty cell. A torn last line (no newline: a killed run) is
+// skipped; any other malformed line is mg::Error (BadInput) naming the file, row and
+// column.
+struct MetricsTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  // The column's values (NaN where empty); empty when there is no such column.
+  std::vector<double> column(const std::string& name) const;
+};
+MetricsTable read_metrics_csv(const std::string& path);
+
 }  // namespace mg

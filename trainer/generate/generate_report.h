@@ -1,0 +1,21 @@
+#pragma once
+// report.html of a `generate` run: every sample it wrote, played from the sample's
+// joints.npy (contacts from its features.npy, condition frames from sample.json), with
+// its caption, task, codes (condition codes marked) and parse status, and the run's
+// training curves (dataprep/render/html_report.h).
+#include <string>
+#include <vector>
+
+#include "core/json.h"
+#include "dataprep/motion/skeleton.h"
+#include "dataprep/render/html_report.h"
+
+namespace mg {
+
+// `entries`: the samples' index entries (sample_writer.h), whose "dir" holds the files.
+// Writes <output_dir>/report.html atomically; mg::Error (BadInput) naming a sample file
+// that can not be read back.
+void write_generate_report(const std::string& output_dir, const std::vector<Json>& entries, const Skeleton& sk,
+                           double fps, const std::vector<ChartGroup>& curves);
+
+}  // namespace mg
