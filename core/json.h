@@ -32,6 +32,14 @@ class Json {
   Json(Object o) : type_(Type::Object), obj_(std::make_shared<Object>(std::move(o))) {}
   static Json array() { return Json(Array{}); }
   static Json object() { return Json(Object{}); }
+  // An array of the elements of `v` (numbers, strings, bools: anything a Json holds).
+  template <typename T>
+  static Json array_of(const std::vector<T>& v) {
+    Array a;
+    a.reserve(v.size());
+    for (const auto& x : v) a.emplace_back(x);
+    return Json(std::move(a));
+  }
   // `v`, or null when it is NaN or infinite: for the fields whose format says that null
   // means "no value" (a metric that could not be computed). Elsewhere store the double
   // itself, and dump() refuses a non-finite one.

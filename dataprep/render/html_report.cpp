@@ -38,13 +38,6 @@ std::string html_escape(const std::string& s) {
   return out;
 }
 
-template <typename T>
-Json list(const std::vector<T>& v) {
-  Json a = Json::array();
-  for (const T& x : v) a.push_back(Json(x));
-  return a;
-}
-
 Json numbers_or_null(const std::vector<double>& v) {
   Json a = Json::array();
   for (double x : v) a.push_back(Json::number_or_null(x));
@@ -68,7 +61,7 @@ Json figure_json(const ReportFigure& f, int joints, double& max_error) {
   for (size_t i = 0; i < q.q.size(); ++i) bytes[2 * i] = char(q.q[i] & 0xff), bytes[2 * i + 1] = char(q.q[i] >> 8);
   j["joints"] = base64_encode(bytes.data(), bytes.size());
   j["contacts"] = f.contacts.empty() ? std::string() : base64_encode(f.contacts.data(), f.contacts.size());
-  j["condition_frames"] = list(f.condition_frames);
+  j["condition_frames"] = Json::array_of(f.condition_frames);
   return j;
 }
 
@@ -80,28 +73,28 @@ Json report_json(const HtmlReport& r) {
   j["version"] = 1;
   j["title"] = r.title;
   j["subtitle"] = r.subtitle;
-  j["notes"] = list(r.notes);
+  j["notes"] = Json::array_of(r.notes);
   j["fps"] = r.fps;
   Json skel = Json::object();
   skel["name"] = sk.name;
   skel["joints"] = sk.joints;
   Json chains = Json::array(), colors = Json::array();
   for (size_t c = 0; c < sk.chains.size(); ++c) {
-    chains.push_back(list(sk.chains[c]));
+    chains.push_back(Json::array_of(sk.chains[c]));
     colors.push_back(hex_color(chain_color(c)));
   }
   skel["chains"] = chains;
   skel["chain_colors"] = colors;
-  skel["feet"] = list(std::vector<int>{sk.foot_left[0], sk.foot_left[1], sk.foot_right[0], sk.foot_right[1]});
+  skel["feet"] = Json::array_of(std::vector<int>{sk.foot_left[0], sk.foot_left[1], sk.foot_right[0], sk.foot_right[1]});
   j["skeleton"] = skel;
   Json tables = Json::array();
   for (const ReportTable& t : r.tables) {
     Json o = Json::object();
     o["title"] = t.title;
     o["note"] = t.note;
-    o["header"] = list(t.header);
+    o["header"] = Json::array_of(t.header);
     Json rows = Json::array();
-    for (const auto& row : t.rows) rows.push_back(list(row));
+    for (const auto& row : t.rows) rows.push_back(Json::array_of(row));
     o["rows"] = rows;
     tables.push_back(o);
   }
@@ -137,11 +130,11 @@ Json report_json(const HtmlReport& r) {
     o["caption"] = s.caption;
     o["parsed"] = s.parsed;
     o["error"] = s.error;
-    o["codes"] = list(s.codes);
+    o["codes"] = Json::array_of(s.codes);
     Json marks = Json::array();
     for (size_t i = 0; i < s.codes.size(); ++i) marks.push_back(i < s.condition_code.size() && s.condition_code[i]);
     o["condition_code"] = marks;
-    o["condition"] = list(s.condition);
+    o["condition"] = Json::array_of(s.condition);
     Json figs = Json::array();
     for (const ReportFigure& f : s.figures) figs.push_back(figure_json(f, sk.joints, max_error));
     o["figures"] = figs;

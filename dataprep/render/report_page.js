@@ -193,6 +193,7 @@
     box.append(legend);
     this.root = box;
 
+    box.addEventListener('pointerdown', () => { active = this; });
     this.button.addEventListener('click', () => (this.playing ? this.pause() : this.play()));
     this.slider.addEventListener('input', () => this.seek(Number(this.slider.value)));
     this.speedSel.addEventListener('change', () => { this.speed = Number(this.speedSel.value); });
@@ -334,9 +335,21 @@
   app.append(header, main);
 
   const players = [];  // by sample index; a sample whose answer decoded to nothing has none
+  let active = null;   // the player the keys act on: the last one clicked
+  window.addEventListener('keydown', (e) => {
+    const p = active;
+    if (!p || e.target.closest('input, select, button')) return;
+    if (e.key === ' ') { p.playing ? p.pause() : p.play(); e.preventDefault(); }
+    if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
+      p.pause();
+      p.seek(p.frame + (e.key === 'ArrowRight' ? 1 : -1));
+      e.preventDefault();
+    }
+  });
   if (data.samples.length) {
     const s = section('samples', 'Samples');
-    s.append(el('p', 'note', `Drag a figure to orbit, scroll to zoom. Joints are stored with ${data.quantization.bits}-bit ` +
+    s.append(el('p', 'note', `Drag a figure to orbit, scroll to zoom; after a click on a player, space plays or ` +
+      `pauses and the arrow keys step one frame. Joints are stored with ${data.quantization.bits}-bit ` +
       `quantization per figure and axis (largest error ${(data.quantization.max_error_m * 1000).toFixed(3)} mm).`));
     data.samples.forEach((sample, i) => {
       const card = el('div', 'card');

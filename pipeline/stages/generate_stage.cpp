@@ -5,6 +5,8 @@
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/generate/answer_parser.h"
+#include "dataprep/h5/motions_file.h"
+#include "dataprep/motion/recovery.h"
 #include "trainer/generate/generate_report.h"
 #include "trainer/generate/pose_condition.h"
 #include "trainer/generate/sample_writer.h"
@@ -74,6 +76,28 @@ std::vector<PromptSpec> cli_prompts(const GenerateJob& job, const StageArgs& a) 
   return {p};
 }
 
+// The ground truth of each split prompt, by sample name, for report.html.
+std::map<std::string, ReportFigure> ground_truths(const Config& c, const std::vector<PromptSpec>& prompts,
+                                                  const std::vector<PromptSource>& sources) {
+  std::map<std::string, ReportFigure> truths;
+  if (sources.empty()) return truths;
+  const std::string path = c.in_work_dir(c.data.output);
+  const MotionsFile index = read_motions_index(path);
+  const MotionRowsReader reader(path, index);
+  for (size_t i = 0; i < prompts.size() && i < sources.size(); ++i) {
+    const PromptSource& s = sources[i];
+    const std::vector<float> raw = reader.rows(s.clip, s.start, s.rows);
+    ReportFigure f;
+    f.label = "ground truth";
+    f.frames = s.rows;
+    f.joints = recover_from_ric(raw.data(), s.rows, index.feature_dim);
+    f.contacts = contact_bits(raw.data(), s.rows, index.feature_dim);
+    f.condition_frames = s.condition_frames;
+    truths[prompts[i].name] = std::move(f);
+  }
+  return truths;
+}
+
 }  // namespace
 
 Stage make_generate_stage() {
@@ -117,14 +141,16 @@ Stage make_generate_stage() {
       set_compute_threads(threads_per_process(c.run.threads, comm->local_size()));
     }
     GenerateJob job = make_generate_job(c);
+    std::vector<PromptSource> sources;
     const std::vector<PromptSpec> prompts =
         mode == "from-split" ? split_prompts(c.in_work_dir(c.data.output), c.in_work_dir(c.tokenize.output),
-                                             c.generate, c.instruct, job.seed)
+                                             c.generate, c.instruct, job.seed, &sources)
                              : cli_prompts(job, a);
     const std::vector<Json> index = generate_sharded(job, prompts, *comm);
     if (comm->is_root()) {
       if (mode == "from-split") write_sample_index(job.output_dir, index);
-      write_generate_report(job.output_dir, index, skeleton_by_name(job.skeleton), job.fps, training_curves_of(c));
+      write_generate_report(job.output_dir, index, skeleton_by_name(job.skeleton), job.fps, training_curves_of(c),
+                            ground_truths(c, prompts, sources));
       spdlog::info("generate: {} sample(s); open {}/report.html to watch them", index.size(), job.output_dir);
     }
     return 0;

@@ -63,7 +63,7 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
   const std::string first_sample = index.as_array().at(0).at("dir").as_string();
   const std::string first_joints = first_sample + "/joints.npy";  // the work dir is absolute here
   auto generate_page = test::check_report_in_browser(work + "/generate/report.html",
-                                                     "--max-bytes 5000000 --joints 0 0 '" + first_joints + "'");
+                                                     "--max-bytes 5000000 --joints 0 1 '" + first_joints + "'");
   EXPECT_EQ(generate_page.exit_code, 0) << generate_page.output;
   auto evaluate_page = test::check_report_in_browser(work + "/evaluate/report.html", "--max-bytes 5000000");
   EXPECT_EQ(evaluate_page.exit_code, 0) << evaluate_page.output;

@@ -49,12 +49,17 @@ TEST(GenerateRanks, TwoRanksMakeTheSamplesOfOne) {
   }
 
   // report.html is made from the written samples: the same page whichever rank wrote them,
-  // and it plays in a browser with the joints of its first decoded sample.
+  // and it plays in a browser with the joints of its first decoded sample (figure 1: the
+  // ground truth comes first). Each split sample plays beside its ground truth.
   EXPECT_EQ(read_file(work + "/two/report.html"), read_file(work + "/generate/report.html"));
+  const std::string page_text = read_file(work + "/two/report.html"), truth = "\"label\":\"ground truth\"";
+  size_t truths = 0;
+  for (size_t p = page_text.find(truth); p != std::string::npos; p = page_text.find(truth, p + 1)) ++truths;
+  EXPECT_EQ(truths, one.size());
   for (size_t i = 0; i < one.size(); ++i)
     if (one.as_array()[i].at("codes").as_int() > 0) {
       const auto page = test::check_report_in_browser(work + "/two/report.html",
-                                                      "--joints " + std::to_string(i) + " 0 '" + work + "/two/" +
+                                                      "--joints " + std::to_string(i) + " 1 '" + work + "/two/" +
                                                           one.as_array()[i].at("name").as_string() + "/joints.npy'");
       EXPECT_EQ(page.exit_code, 0) << page.output;
       break;

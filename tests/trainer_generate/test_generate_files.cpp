@@ -52,13 +52,16 @@ TEST(GenerateFiles, EverySampleOpensAndAgrees) {
     for (int64_t t = 0; t < frames; ++t)
       for (int a = 0; a < 3; ++a)
         ASSERT_NEAR(clip.positions[size_t(t * 66 + a)], r.joints[size_t(t * 66 + a)], 2e-6) << "frame " << t;
-    // Highlighted frames: the condition's windows (init: the first ones; key: where a key code is).
+    // Highlighted frames: the condition's windows (init: the first ones; key: where the
+    // answer holds the key codes in order, the first match).
     std::vector<int64_t> expect;
+    size_t next_key = 0;
     for (size_t wi = 0; wi < r.codes.size(); ++wi) {
       bool hit = false;
       if (r.prompt.task == TaskKind::Init) hit = wi < r.prompt.condition.size();
-      if (r.prompt.task == TaskKind::Key)
-        for (int64_t c : r.prompt.condition) hit |= r.codes[wi] == c;
+      if (r.prompt.task == TaskKind::Key && next_key < r.prompt.condition.size() &&
+          r.codes[wi] == r.prompt.condition[next_key])
+        hit = true, ++next_key;
       for (int64_t u = 0; hit && u < 4; ++u) expect.push_back(int64_t(wi) * 4 + u);
     }
     EXPECT_EQ(condition_frames(r, 4), expect);

@@ -61,9 +61,7 @@ void AnswerStore::save(const std::string& part, const std::vector<Answer>& answe
   for (const Answer& a : answers) {
     Json r = Json::object();
     r["parsed"] = a.parsed;
-    Json codes = Json::array();
-    for (int64_t c : a.codes) codes.push_back(c);
-    r["codes"] = std::move(codes);
+    r["codes"] = Json::array_of(a.codes);
     rows.push_back(std::move(r));
   }
   j["answers"] = std::move(rows);

@@ -5,6 +5,7 @@
 #include "core/atomic_file.h"
 #include "core/build_info.h"
 #include "core/json.h"
+#include "trainer/generate/sample_writer.h"
 
 namespace mg {
 namespace {
@@ -160,17 +161,8 @@ HtmlReport report_page(const EvaluateReport& r, const ReportPageInputs& page) {
     if (!s.parsed) rs.error = "the answer did not parse; the figure decodes the reference's fallback";
     rs.codes = s.answer;
     rs.condition = s.condition;
-    std::vector<bool> marks(s.answer.size(), false);
-    const size_t n = s.condition.size();
-    if (s.task == "init" || s.task == "inbetween")
-      for (size_t i = 0; i < std::min(n, marks.size()); ++i) marks[i] = marks[i] || s.answer[i] == s.condition[i];
-    if (s.task == "last")
-      for (size_t i = 0; i < std::min(n, marks.size()); ++i)
-        marks[marks.size() - 1 - i] = s.answer[marks.size() - 1 - i] == s.condition[n - 1 - i];
-    if (s.task == "key")  // the key codes where the answer holds them in order
-      for (size_t i = 0, k = 0; i < marks.size() && k < n; ++i)
-        if (s.answer[i] == s.condition[k]) marks[i] = true, ++k;
-    rs.condition_code = marks;
+    rs.condition_code.assign(s.answer.size(), false);
+    for (int64_t w : condition_windows(parse_task(s.task), s.answer, s.condition)) rs.condition_code[size_t(w)] = true;
     rs.figures = s.figures;
     h.samples.push_back(std::move(rs));
   }
@@ -220,14 +212,9 @@ void write_report(const std::string& dir, const EvaluateReport& r, const ReportP
     Json o = Json::object();
     o["task"] = s.task;
     o["caption"] = s.caption;
-    auto list = [](const std::vector<int64_t>& v) {
-      Json a = Json::array();
-      for (int64_t c : v) a.push_back(c);
-      return a;
-    };
-    o["condition"] = list(s.condition);
-    o["answer"] = list(s.answer);
-    o["ground_truth"] = list(s.truth);
+    o["condition"] = Json::array_of(s.condition);
+    o["answer"] = Json::array_of(s.answer);
+    o["ground_truth"] = Json::array_of(s.truth);
     o["reproduced"] = s.reproduced;
     samples.push_back(o);
   }

@@ -56,17 +56,22 @@ ReportSample sample_of(const std::string& dir, const Skeleton& sk) {
 }  // namespace
 
 void write_generate_report(const std::string& output_dir, const std::vector<Json>& entries, const Skeleton& sk,
-                           double fps, const std::vector<ChartGroup>& curves) {
+                           double fps, const std::vector<ChartGroup>& curves,
+                           const std::map<std::string, ReportFigure>& truths) {
   HtmlReport r;
   r.title = "MotionGPT samples";
   r.subtitle = "Made by " + build_version() + ".";
-  r.notes = {"Each sample plays the motion decoded from the model's answer; orange marks the frames that show the "
-             "pose condition, green dots the foot contacts. The files of each sample are in its folder beside "
-             "this page."};
+  r.notes = {"Each sample plays the motion decoded from the model's answer, beside the ground truth its prompt was "
+             "made from where there is one; orange marks the frames that show the pose condition, green dots the "
+             "foot contacts. The files of each sample are in its folder beside this page."};
   r.skeleton = &sk;
   r.fps = fps;
   r.curves = curves;
-  for (const Json& e : entries) r.samples.push_back(sample_of(e.at("dir").as_string("index entry: dir"), sk));
+  for (const Json& e : entries) {
+    ReportSample s = sample_of(e.at("dir").as_string("index entry: dir"), sk);
+    if (auto t = truths.find(s.name); t != truths.end()) s.figures.insert(s.figures.begin(), t->second);
+    r.samples.push_back(std::move(s));
+  }
   write_html_report(output_dir + "/report.html", r);
 }
 

@@ -16,33 +16,36 @@ std::vector<int64_t> condition_frames(const SampleResult& r, int d) {
   return condition_frames(r.prompt.task, r.codes, r.prompt.condition, d);
 }
 
-std::vector<int64_t> condition_frames(TaskKind task, const std::vector<int64_t>& codes,
-                                      const std::vector<int64_t>& condition, int d) {
-  std::vector<int64_t> frames;
+std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>& codes,
+                                       const std::vector<int64_t>& condition) {
+  std::vector<int64_t> out;
   const int64_t windows = int64_t(codes.size());
   const int64_t n = int64_t(condition.size());
-  auto add_window = [&](int64_t w) {
-    for (int u = 0; u < d; ++u) frames.push_back(w * d + u);
-  };
   switch (task) {
     case TaskKind::T2M: break;
     case TaskKind::Init:
-      for (int64_t w = 0; w < std::min(n, windows); ++w) add_window(w);
+      for (int64_t w = 0; w < std::min(n, windows); ++w) out.push_back(w);
       break;
     case TaskKind::Last:
-      for (int64_t w = std::max<int64_t>(0, windows - n); w < windows; ++w) add_window(w);
+      for (int64_t w = std::max<int64_t>(0, windows - n); w < windows; ++w) out.push_back(w);
       break;
     case TaskKind::Inbetween:
-      if (windows > 0) { add_window(0); add_window(windows - 1); }
+      if (windows > 0) out.push_back(0);
+      if (windows > 1) out.push_back(windows - 1);
       break;
     case TaskKind::Key:
-      for (int64_t w = 0; w < windows; ++w)
-        if (std::find(condition.begin(), condition.end(), codes[size_t(w)]) != condition.end())
-          add_window(w);
+      for (int64_t w = 0, k = 0; w < windows && k < n; ++w)
+        if (codes[size_t(w)] == condition[size_t(k)]) out.push_back(w), ++k;
       break;
   }
-  std::sort(frames.begin(), frames.end());
-  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  return out;
+}
+
+std::vector<int64_t> condition_frames(TaskKind task, const std::vector<int64_t>& codes,
+                                      const std::vector<int64_t>& condition, int d) {
+  std::vector<int64_t> frames;
+  for (int64_t w : condition_windows(task, codes, condition))
+    for (int u = 0; u < d; ++u) frames.push_back(w * d + u);
   return frames;
 }
 
@@ -72,13 +75,9 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
   j["name"] = r.prompt.name;
   j["text"] = r.prompt.text;
   j["task"] = task_name(r.prompt.task);
-  Json cond = Json::array(), codes = Json::array(), hl = Json::array();
-  for (int64_t c : r.prompt.condition) cond.push_back(c);
-  for (int64_t c : r.codes) codes.push_back(c);
-  for (int64_t f : highlight) hl.push_back(f);
-  j["condition"] = cond;
-  j["codes"] = codes;
-  j["condition_frames"] = hl;
+  j["condition"] = Json::array_of(r.prompt.condition);
+  j["codes"] = Json::array_of(r.codes);
+  j["condition_frames"] = Json::array_of(highlight);
   j["answer"] = r.answer;
   // How `answer` lists the codes (docs/formats.md#samplejson); `codes` is in time order.
   j["answer_order"] = layout_name(job.layouts.of(r.prompt.task));

@@ -17,9 +17,13 @@ Json sample_index_entry(const SampleResult& r);
 // <output_dir>/index.json, the entries in order, written atomically.
 void write_sample_index(const std::string& output_dir, const std::vector<Json>& entries);
 
-// Frames of a generated motion (its codes in time order) that show the pose condition:
-// the first / last windows for init / last / inbetween, and every window whose code is
-// a key code.
+// Windows (code positions) of a generated motion, codes in time order, that show the
+// pose condition: the first / last ones for init / last / inbetween, and for key the
+// windows where the answer holds the key codes in order (the first such match; keys it
+// does not reach are not marked).
+std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>& codes,
+                                       const std::vector<int64_t>& condition);
+// The frames of those windows, `downsample` frames each.
 std::vector<int64_t> condition_frames(TaskKind task, const std::vector<int64_t>& codes,
                                       const std::vector<int64_t>& condition, int downsample);
 std::vector<int64_t> condition_frames(const SampleResult& r, int downsample);

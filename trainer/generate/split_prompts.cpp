@@ -10,7 +10,7 @@ namespace mg {
 
 std::vector<PromptSpec> split_prompts(const std::string& motions_path, const std::string& codes_path,
                                       const GenerateOptions& opts, const InstructOptions& instruct,
-                                      uint64_t seed) {
+                                      uint64_t seed, std::vector<PromptSource>* sources) {
   const MotionsFile m = read_motions_index(motions_path);  // captions only
   const CodesFile codes = read_codes(codes_path);
   auto split = codes.splits.find(opts.split);
@@ -32,9 +32,18 @@ std::vector<PromptSpec> split_prompts(const std::string& motions_path, const std
       p.text = m.caption_text[size_t(cap)];
       p.task = task;
       const int16_t* seq = codes.codes.data() + codes.offsets[size_t(s)];
+      const size_t length = size_t(codes.length(s));
       SplitMix64 rng(seed, {uint64_t(s), uint64_t(task), 99});
-      for (int16_t v : choose_condition(task, seq, size_t(codes.length(s)), instruct, rng)) p.condition.push_back(v);
+      for (int16_t v : choose_condition(task, seq, length, instruct, rng)) p.condition.push_back(v);
       if (task != TaskKind::T2M && p.condition.empty()) continue;
+      if (sources) {
+        PromptSource src{codes.motion[size_t(s)], codes.start[size_t(s)], int64_t(length) * codes.downsample, {}};
+        SplitMix64 same(seed, {uint64_t(s), uint64_t(task), 99});  // the draw choose_condition made
+        if (task != TaskKind::T2M)
+          for (size_t w : condition_positions(task, length, instruct, same))
+            for (int u = 0; u < codes.downsample; ++u) src.condition_frames.push_back(int64_t(w) * codes.downsample + u);
+        sources->push_back(std::move(src));
+      }
       p.seed_key = uint64_t(prompts.size());
       prompts.push_back(std::move(p));
       ++made;
