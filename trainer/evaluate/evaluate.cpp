@@ -13,6 +13,7 @@
 #include "core/random.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
+#include "dataprep/instruct/conditions.h"
 #include "dataprep/motion/normalization.h"
 #include "dataprep/motion/recovery.h"
 #include "trainer/distributed/run_agreed.h"
@@ -77,21 +78,12 @@ ReportFigure report_figure(const std::string& label, const std::vector<float>& r
   return f;
 }
 
-// The ground-truth frames a prompt's condition was taken from.
-std::vector<int64_t> truth_condition_frames(const EvalPrompt& p, int64_t codes, int d) {
-  std::vector<int64_t> windows;
-  const int64_t n = int64_t(p.prompt.condition.size());
-  switch (p.prompt.task) {
-    case TaskKind::Init: for (int64_t w = 0; w < std::min(n, codes); ++w) windows.push_back(w); break;
-    case TaskKind::Last: for (int64_t w = std::max<int64_t>(0, codes - n); w < codes; ++w) windows.push_back(w); break;
-    case TaskKind::Inbetween: if (codes > 0) windows = {0, codes - 1}; break;
-    case TaskKind::Key: windows = p.key_positions; break;
-    case TaskKind::T2M: break;
-  }
-  std::vector<int64_t> frames;
-  for (int64_t w : windows)
-    for (int u = 0; u < d; ++u) frames.push_back(w * d + u);
-  return frames;
+// The ground-truth frames a prompt's condition was taken from: the key positions it
+// drew, or the fixed windows of the other tasks (which draw nothing).
+std::vector<int64_t> truth_condition_frames(const EvalPrompt& p, size_t codes, int d, const InstructOptions& instruct) {
+  if (p.prompt.task == TaskKind::Key) return frames_of_windows(p.key_positions, d);
+  SplitMix64 unused(0);
+  return frames_of_windows(condition_positions(p.prompt.task, codes, instruct, unused), d);
 }
 
 std::string row_name(TaskKind t) {
@@ -287,7 +279,7 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
           const int64_t codes = int64_t(items[i].codes.size());
           const int d = codes > 0 ? int(items[i].frames / codes) : 4;
           s.figures.push_back(report_figure("ground truth", items[i].raw, items[i].frames, dim,
-                                            truth_condition_frames(p, codes, d)));
+                                            truth_condition_frames(p, size_t(codes), d, instruct)));
           const std::vector<int64_t> shown = codes_or_fallback(a, in.max_codes);
           s.figures.push_back(report_figure("with the condition", g.raw, g.frames, dim,
                                             condition_frames(tasks[k], shown, p.prompt.condition, d)));

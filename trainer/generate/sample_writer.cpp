@@ -43,10 +43,7 @@ std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>
 
 std::vector<int64_t> condition_frames(TaskKind task, const std::vector<int64_t>& codes,
                                       const std::vector<int64_t>& condition, int d) {
-  std::vector<int64_t> frames;
-  for (int64_t w : condition_windows(task, codes, condition))
-    for (int u = 0; u < d; ++u) frames.push_back(w * d + u);
-  return frames;
+  return frames_of_windows(condition_windows(task, codes, condition), d);
 }
 
 std::string write_sample(const GenerateJob& job, const SampleResult& r) {

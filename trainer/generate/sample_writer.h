@@ -26,6 +26,14 @@ std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>
 // The frames of those windows, `downsample` frames each.
 std::vector<int64_t> condition_frames(TaskKind task, const std::vector<int64_t>& codes,
                                       const std::vector<int64_t>& condition, int downsample);
+// The frames of code windows, `downsample` frames each, in the windows' order.
+template <typename Index>
+std::vector<int64_t> frames_of_windows(const std::vector<Index>& windows, int downsample) {
+  std::vector<int64_t> frames;
+  for (Index w : windows)
+    for (int u = 0; u < downsample; ++u) frames.push_back(int64_t(w) * downsample + u);
+  return frames;
+}
 std::vector<int64_t> condition_frames(const SampleResult& r, int downsample);
 
 }  // namespace mg

@@ -5,6 +5,7 @@
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/instruct/conditions.h"
+#include "trainer/generate/sample_writer.h"
 
 namespace mg {
 
@@ -37,12 +38,9 @@ std::vector<PromptSpec> split_prompts(const std::string& motions_path, const std
       for (int16_t v : choose_condition(task, seq, length, instruct, rng)) p.condition.push_back(v);
       if (task != TaskKind::T2M && p.condition.empty()) continue;
       if (sources) {
-        PromptSource src{codes.motion[size_t(s)], codes.start[size_t(s)], int64_t(length) * codes.downsample, {}};
         SplitMix64 same(seed, {uint64_t(s), uint64_t(task), 99});  // the draw choose_condition made
-        if (task != TaskKind::T2M)
-          for (size_t w : condition_positions(task, length, instruct, same))
-            for (int u = 0; u < codes.downsample; ++u) src.condition_frames.push_back(int64_t(w) * codes.downsample + u);
-        sources->push_back(std::move(src));
+        sources->push_back({codes.motion[size_t(s)], codes.start[size_t(s)], int64_t(length) * codes.downsample,
+                            frames_of_windows(condition_positions(task, length, instruct, same), codes.downsample)});
       }
       p.seed_key = uint64_t(prompts.size());
       prompts.push_back(std::move(p));
