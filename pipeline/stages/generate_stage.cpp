@@ -1,12 +1,14 @@
+#include <filesystem>
+
 #include "core/error.h"
 #include "core/log.h"
+#include "dataprep/h5/motions_file.h"
+#include "dataprep/motion/recovery.h"
 #include "pipeline/stages/generate_setup.h"
 #include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/generate/answer_parser.h"
-#include "dataprep/h5/motions_file.h"
-#include "dataprep/motion/recovery.h"
 #include "trainer/generate/generate_report.h"
 #include "trainer/generate/pose_condition.h"
 #include "trainer/generate/sample_writer.h"
@@ -76,6 +78,15 @@ std::vector<PromptSpec> cli_prompts(const GenerateJob& job, const StageArgs& a) 
   return {p};
 }
 
+// Where a run's page goes: the pipeline's samples are <output>/report.html; a --text
+// sample's page is in its own folder and a prompt file's is named after the file, so
+// neither replaces the pipeline's.
+std::string report_path(const std::string& output_dir, const std::string& mode, const StageArgs& a) {
+  if (mode == "from-split") return output_dir + "/report.html";
+  if (mode == "text") return output_dir + "/" + a.get("name") + "/report.html";
+  return output_dir + "/" + std::filesystem::path(a.get("prompts")).stem().string() + ".report.html";
+}
+
 // The ground truth of each split prompt, by sample name, for report.html.
 std::map<std::string, ReportFigure> ground_truths(const Config& c, const std::vector<PromptSpec>& prompts,
                                                   const std::vector<PromptSource>& sources) {
@@ -112,7 +123,9 @@ Stage make_generate_stage() {
       "  --from-split              what `pipeline run` makes: generate.samples_per_task samples\n"
       "      per generate.tasks entry from the first generate.split motions, and index.json\n"
       "A flag that does not apply to the chosen mode is an error. Samples go to\n"
-      "<work_dir>/<generate.output>/<name>/, report.html plays them all. Under `mpirun -np N` (or with generate.ranks)\n"
+      "<work_dir>/<generate.output>/<name>/ and a page that plays them: report.html there\n"
+      "(--from-split), <name>/report.html (--text), <prompts file stem>.report.html (--prompts).\n"
+      "Under `mpirun -np N` (or with generate.ranks)\n"
       "the ranks share the prompts; every sample is the one of a single process.";
   s.in_pipeline = true;
   s.sections = {"model", "generate", "vqvae", "instruct"};
@@ -149,9 +162,10 @@ Stage make_generate_stage() {
     const std::vector<Json> index = generate_sharded(job, prompts, *comm);
     if (comm->is_root()) {
       if (mode == "from-split") write_sample_index(job.output_dir, index);
-      write_generate_report(job.output_dir, index, skeleton_by_name(job.skeleton), job.fps, training_curves_of(c),
+      const std::string page = report_path(job.output_dir, mode, a);
+      write_generate_report(page, index, skeleton_by_name(job.skeleton), job.fps, training_curves_of(c),
                             ground_truths(c, prompts, sources));
-      spdlog::info("generate: {} sample(s); open {}/report.html to watch them", index.size(), job.output_dir);
+      spdlog::info("generate: {} sample(s); open {} to watch them", index.size(), page);
     }
     return 0;
   };

@@ -139,6 +139,32 @@ TEST(HtmlReport, ChromiumPlaysItShowsCaptionsAsTextAndGivesBackTheJoints) {
   EXPECT_NE(res.output.find("report.html checks passed"), std::string::npos) << res.output;
 }
 
+// KIT-ML's 21-joint skeleton and 251-dim features play through the same page.
+TEST(HtmlReport, AKitMotionPlays) {
+  test::TempDir dir;
+  const Skeleton& kit = kit_skeleton();
+  ReportFigure fig;
+  fig.label = "generated";
+  fig.frames = 60;
+  for (int64_t t = 0; t < fig.frames; ++t)
+    for (int j = 0; j < kit.joints; ++j)
+      fig.joints.insert(fig.joints.end(), {float(0.01 * t + 0.1 * std::sin(0.2 * t + j)), float(0.05 * j),
+                                           float(0.1 * std::cos(0.3 * t + j))});
+  std::vector<float> features(size_t(fig.frames) * kit.feature_dim, 0.0f);
+  for (int64_t t = 0; t < fig.frames; t += 2) features[size_t(t * kit.feature_dim + kit.feature_dim - 1)] = 1;
+  fig.contacts = contact_bits(features.data(), fig.frames, kit.feature_dim);
+  EXPECT_EQ(fig.contacts[0], 0b1000);  // the right toe
+  HtmlReport r;
+  r.title = "kit";
+  r.skeleton = &kit;
+  r.fps = 12.5;
+  r.samples.push_back({"kit_sample", "t2m", "a person walks.", true, "", {1, 2}, {false, false}, {}, {fig}});
+  write_html_report(dir / "report.html", r);
+  write_npy_f32(dir / "joints.npy", fig.joints.data(), {fig.frames, kit.joints, 3});
+  const auto res = test::check_report_in_browser(dir / "report.html", "--joints 0 0 '" + dir / "joints.npy" + "'");
+  EXPECT_EQ(res.exit_code, 0) << res.output;
+}
+
 // The checker itself fails on what it must catch: a page whose script throws.
 TEST(HtmlReport, TheBrowserCheckFailsOnAScriptError) {
   test::TempDir dir;

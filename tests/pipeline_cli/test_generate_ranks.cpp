@@ -2,8 +2,9 @@
 // with generate.ranks 2 (the stage launches mpirun itself) against generate.ranks 1 —
 // the same index.json entries in the same order, the same answers and the same code
 // files (rank 0 makes only its own share, so every second sample is rank 1's) and the
-// same report.html, which plays in a browser; and a --text prompt on 2 ranks (one rank
-// has no prompt) still makes its sample.
+// same report.html, which plays in a browser; a --text prompt on 2 ranks (one rank has
+// no prompt) still makes its sample; and the pages of --text and --prompts runs go beside
+// the pipeline's without replacing it.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -69,6 +70,18 @@ TEST(GenerateRanks, TwoRanksMakeTheSamplesOfOne) {
                         " --text 'a person walks.' --name walk --set generate.ranks=2 --set generate.output=text 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(work + "/text/walk/sample.json")) << r.output;
+  EXPECT_TRUE(fs::exists(work + "/text/walk/report.html")) << r.output;  // its own page, beside its files
+
+  // A prompt file's page is named after the file (the pipeline's page stays).
+  write_file_atomically(dir / "mine.jsonl", "{\"text\": \"a person walks.\", \"name\": \"w\"}\n"
+                                              "{\"text\": \"a person waves.\", \"task\": \"init\", \"codes\": [1], "
+                                              "\"name\": \"v\"}\n");
+  const std::string before = read_file(work + "/generate/report.html");
+  r = test::run_command(test::motiongpt_bin() + " generate " + cfg + " --prompts '" + dir / "mine.jsonl" + "' 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(read_file(work + "/generate/report.html"), before);
+  const auto mine = test::check_report_in_browser(work + "/generate/mine.report.html");
+  EXPECT_EQ(mine.exit_code, 0) << mine.output;
 }
 
 }  // namespace

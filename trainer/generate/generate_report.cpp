@@ -55,7 +55,7 @@ ReportSample sample_of(const std::string& dir, const Skeleton& sk) {
 
 }  // namespace
 
-void write_generate_report(const std::string& output_dir, const std::vector<Json>& entries, const Skeleton& sk,
+void write_generate_report(const std::string& path, const std::vector<Json>& entries, const Skeleton& sk,
                            double fps, const std::vector<ChartGroup>& curves,
                            const std::map<std::string, ReportFigure>& truths) {
   HtmlReport r;
@@ -72,7 +72,7 @@ void write_generate_report(const std::string& output_dir, const std::vector<Json
     if (auto t = truths.find(s.name); t != truths.end()) s.figures.insert(s.figures.begin(), t->second);
     r.samples.push_back(std::move(s));
   }
-  write_html_report(output_dir + "/report.html", r);
+  write_html_report(path, r);
 }
 
 }  // namespace mg

@@ -15,9 +15,9 @@ namespace mg {
 
 // `entries`: the samples' index entries (sample_writer.h), whose "dir" holds the files;
 // `truths`: by sample name, the ground truth to play beside it (split prompts). Writes
-// <output_dir>/report.html atomically; mg::Error (BadInput) naming a sample file that can
-// not be read back.
-void write_generate_report(const std::string& output_dir, const std::vector<Json>& entries, const Skeleton& sk,
+// the page to `path` atomically; mg::Error (BadInput) naming a sample file that can not
+// be read back.
+void write_generate_report(const std::string& path, const std::vector<Json>& entries, const Skeleton& sk,
                            double fps, const std::vector<ChartGroup>& curves,
                            const std::map<std::string, ReportFigure>& truths = {});
 
