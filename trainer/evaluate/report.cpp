@@ -57,6 +57,12 @@ Json value_json(const MetricValue& v) {
   return j;
 }
 
+// What the numbers are over: "64 test motions, 5 repeat(s); values are ...".
+std::string scope_of(const EvaluateReport& r) {
+  return std::to_string(r.items) + " " + r.split + " motions, " + std::to_string(r.repeats) + " repeat(s)" +
+         (r.repeats > 1 ? "; values are mean ± 95% interval over repeats" : "");
+}
+
 }  // namespace
 
 std::vector<ReportTable> report_tables(const EvaluateReport& r) {
@@ -118,9 +124,7 @@ std::vector<ReportTable> report_tables(const EvaluateReport& r) {
 }
 
 std::string report_markdown(const EvaluateReport& r, const std::string& title) {
-  const int reps = int(r.repeats);
-  std::string md = "# " + title + "\n\n" + std::to_string(r.items) + " " + r.split + " motions, " + std::to_string(r.repeats) +
-                   " repeat(s)" + (reps > 1 ? "; values are mean ± 95% interval over repeats" : "") + ".\n\n";
+  std::string md = "# " + title + "\n\n" + scope_of(r) + ".\n\n";
   for (const ReportTable& t : report_tables(r)) {
     md += "## " + t.title + "\n\n";
     if (!t.header.empty()) {
@@ -143,10 +147,7 @@ HtmlReport report_page(const EvaluateReport& r, const ReportPageInputs& page) {
   HtmlReport h;
   h.title = "MotionGPT evaluation";
   h.subtitle = "Made by " + build_version() + ".";
-  const int reps = int(r.repeats);
-  h.notes = {std::to_string(r.items) + " " + r.split + " motions, " + std::to_string(r.repeats) + " repeat(s)" +
-             (reps > 1 ? "; values are mean ± 95% interval over repeats" : "") +
-             ". Each sample plays the ground truth, the answer with the condition and the text-only answer to "
+  h.notes = {scope_of(r) + ". Each sample plays the ground truth, the answer with the condition and the text-only answer to "
              "the same caption, in sync; orange marks the condition's frames."};
   h.skeleton = page.skeleton;
   h.fps = page.fps;
