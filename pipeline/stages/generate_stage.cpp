@@ -2,8 +2,6 @@
 
 #include "core/error.h"
 #include "core/log.h"
-#include "dataprep/h5/motions_file.h"
-#include "dataprep/motion/recovery.h"
 #include "pipeline/stages/generate_setup.h"
 #include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
@@ -87,28 +85,6 @@ std::string report_path(const std::string& output_dir, const std::string& mode, 
   return output_dir + "/" + std::filesystem::path(a.get("prompts")).stem().string() + ".report.html";
 }
 
-// The ground truth of each split prompt, by sample name, for report.html.
-std::map<std::string, ReportFigure> ground_truths(const Config& c, const std::vector<PromptSpec>& prompts,
-                                                  const std::vector<PromptSource>& sources) {
-  std::map<std::string, ReportFigure> truths;
-  if (sources.empty()) return truths;
-  const std::string path = c.in_work_dir(c.data.output);
-  const MotionsFile index = read_motions_index(path);
-  const MotionRowsReader reader(path, index);
-  for (size_t i = 0; i < prompts.size() && i < sources.size(); ++i) {
-    const PromptSource& s = sources[i];
-    const std::vector<float> raw = reader.rows(s.clip, s.start, s.rows);
-    ReportFigure f;
-    f.label = "ground truth";
-    f.frames = s.rows;
-    f.joints = recover_from_ric(raw.data(), s.rows, index.feature_dim);
-    f.contacts = contact_bits(raw.data(), s.rows, index.feature_dim);
-    f.condition_frames = s.condition_frames;
-    truths[prompts[i].name] = std::move(f);
-  }
-  return truths;
-}
-
 }  // namespace
 
 Stage make_generate_stage() {
@@ -164,7 +140,7 @@ Stage make_generate_stage() {
       if (mode == "from-split") write_sample_index(job.output_dir, index);
       const std::string page = report_path(job.output_dir, mode, a);
       write_generate_report(page, index, skeleton_by_name(job.skeleton), job.fps, training_curves_of(c),
-                            ground_truths(c, prompts, sources));
+                            split_ground_truths(c.in_work_dir(c.data.output), prompts, sources));
       spdlog::info("generate: {} sample(s); open {} to watch them", index.size(), page);
     }
     return 0;

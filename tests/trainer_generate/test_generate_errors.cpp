@@ -1,14 +1,19 @@
 // Bad input to `generate`, each an mg::Error (BadInput, exit 2) that names what is
 // wrong: an adapter of another base model, condition codes outside the codebook (prompt,
 // prompt file), empty or malformed prompt files (with the line), a BVH with an unknown
-// skeleton, a condition frame outside the clip. Each has a positive control beside it.
+// skeleton, a condition frame outside the clip, sample files report.html can not read
+// back. Each has a positive control beside it.
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "dataprep/motion/skeleton.h"
 #include "dataprep/npy/npy.h"
 #include "tests/common/test_env.h"
 #include "tests/trainer_generate/generate_test_util.h"
+#include "trainer/generate/generate_report.h"
 #include "trainer/generate/pose_condition.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/llama/peft_adapter.h"
@@ -171,6 +176,36 @@ TEST_F(GenerateErrors, MotionFileConditions) {
   std::vector<float> three(3 * 263, 0.f);
   write_npy_f32(short_clip, three.data(), {3, 263});
   expect_bad_input([&] { encode_motion_file(short_clip, encoder()); }, {short_clip, "shorter"});
+}
+
+// report.html reads each sample back from its folder: a damaged sample.json or a
+// joints.npy of another shape names the file, and nothing is written.
+TEST(GenerateReport, ASampleItCanNotReadBackNamesTheFile) {
+  test::TempDir dir("gen-report");
+  const std::string sample = dir / "s";
+  make_dirs(sample);
+  const Skeleton& sk = humanml3d_skeleton();
+  std::vector<float> joints(8 * 22 * 3, 0.5f), features(8 * 263, 0.0f);
+  write_npy_f32(sample + "/joints.npy", joints.data(), {8, 22, 3});
+  write_npy_f32(sample + "/features.npy", features.data(), {8, 263});
+  write_file_atomically(sample + "/sample.json",
+                        "{\"name\": \"s\", \"task\": \"t2m\", \"text\": \"a person walks.\", \"parsed\": true, "
+                        "\"error\": \"\", \"codes\": [3, 4], \"condition\": [], \"condition_frames\": [], \"frames\": 8}");
+  Json entry = Json::object();
+  entry["dir"] = sample;
+  const std::string page = dir / "report.html";
+  write_generate_report(page, {entry}, sk, 20, {});  // the positive control
+  EXPECT_TRUE(std::filesystem::exists(page));
+  std::filesystem::remove(page);
+
+  write_npy_f32(sample + "/joints.npy", joints.data(), {8, 66});
+  expect_bad_input([&] { write_generate_report(page, {entry}, sk, 20, {}); }, {sample + "/joints.npy", "(frames, 22, 3)"});
+  EXPECT_FALSE(std::filesystem::exists(page));
+
+  write_npy_f32(sample + "/joints.npy", joints.data(), {8, 22, 3});
+  write_file_atomically(sample + "/sample.json", "{\"name\": \"s\", \"task\": \"t2m\"}");
+  expect_bad_input([&] { write_generate_report(page, {entry}, sk, 20, {}); }, {sample + "/sample.json", "text"});
+  EXPECT_FALSE(std::filesystem::exists(page));
 }
 
 }  // namespace

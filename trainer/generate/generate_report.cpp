@@ -4,6 +4,9 @@
 
 #include "core/atomic_file.h"
 #include "core/build_info.h"
+#include "core/error.h"
+#include "dataprep/h5/motions_file.h"
+#include "dataprep/motion/recovery.h"
 #include "dataprep/npy/npy.h"
 
 namespace mg {
@@ -18,20 +21,25 @@ std::vector<int64_t> ints(const Json& a, const std::string& what) {
 ReportSample sample_of(const std::string& dir, const Skeleton& sk) {
   const std::string path = dir + "/sample.json";
   const Json j = Json::parse(read_file(path), path);
+  // Every field named with its file: a missing key or another type is the file's fault.
+  auto field = [&](const char* key) -> const Json& {
+    if (!j.contains(key)) throw bad_input("missing key").file(path).field(key);
+    return j.at(key);
+  };
   ReportSample s;
-  s.name = j.at("name").as_string(path + ": name");
-  s.task = j.at("task").as_string(path + ": task");
-  s.caption = j.at("text").as_string(path + ": text");
-  s.parsed = j.at("parsed").as_bool(path + ": parsed");
-  s.error = j.at("error").as_string(path + ": error");
-  s.codes = ints(j.at("codes"), path + ": codes");
-  s.condition = ints(j.at("condition"), path + ": condition");
-  const std::vector<int64_t> frames = ints(j.at("condition_frames"), path + ": condition_frames");
+  s.name = field("name").as_string(path + ": name");
+  s.task = field("task").as_string(path + ": task");
+  s.caption = field("text").as_string(path + ": text");
+  s.parsed = field("parsed").as_bool(path + ": parsed");
+  s.error = field("error").as_string(path + ": error");
+  s.codes = ints(field("codes"), path + ": codes");
+  s.condition = ints(field("condition"), path + ": condition");
+  const std::vector<int64_t> frames = ints(field("condition_frames"), path + ": condition_frames");
   // The condition codes where the answer holds them: its first / last windows or the key
   // windows, which are the windows of the condition frames.
   s.condition_code.assign(s.codes.size(), false);
   if (!s.codes.empty()) {
-    const int64_t d = std::max<int64_t>(1, j.at("frames").as_int(path + ": frames") / int64_t(s.codes.size()));
+    const int64_t d = std::max<int64_t>(1, field("frames").as_int(path + ": frames") / int64_t(s.codes.size()));
     for (int64_t f : frames)
       if (f / d < int64_t(s.codes.size())) s.condition_code[size_t(f / d)] = true;
     const NpyArray joints = read_npy_real(dir + "/joints.npy", "joints");
@@ -54,6 +62,27 @@ ReportSample sample_of(const std::string& dir, const Skeleton& sk) {
 }
 
 }  // namespace
+
+std::map<std::string, ReportFigure> split_ground_truths(const std::string& motions_path,
+                                                        const std::vector<PromptSpec>& prompts,
+                                                        const std::vector<PromptSource>& sources) {
+  std::map<std::string, ReportFigure> truths;
+  if (sources.empty()) return truths;
+  const MotionsFile index = read_motions_index(motions_path);
+  const MotionRowsReader reader(motions_path, index);
+  for (size_t i = 0; i < prompts.size() && i < sources.size(); ++i) {
+    const PromptSource& s = sources[i];
+    const std::vector<float> raw = reader.rows(s.clip, s.start, s.rows);
+    ReportFigure f;
+    f.label = "ground truth";
+    f.frames = s.rows;
+    f.joints = recover_from_ric(raw.data(), s.rows, index.feature_dim);
+    f.contacts = contact_bits(raw.data(), s.rows, index.feature_dim);
+    f.condition_frames = s.condition_frames;
+    truths[prompts[i].name] = std::move(f);
+  }
+  return truths;
+}
 
 void write_generate_report(const std::string& path, const std::vector<Json>& entries, const Skeleton& sk,
                            double fps, const std::vector<ChartGroup>& curves,

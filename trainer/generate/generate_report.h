@@ -10,6 +10,7 @@
 #include "core/json.h"
 #include "dataprep/motion/skeleton.h"
 #include "dataprep/render/html_report.h"
+#include "trainer/generate/split_prompts.h"
 
 namespace mg {
 
@@ -17,6 +18,13 @@ namespace mg {
 // `truths`: by sample name, the ground truth to play beside it (split prompts). Writes
 // the page to `path` atomically; mg::Error (BadInput) naming a sample file that can not
 // be read back.
+// The ground truth of each split prompt (split_prompts.h: prompts and their sources, in
+// the same order), by sample name: the motions.h5 rows its codes encode, recovered to
+// joints, with the frames its condition was drawn from marked.
+std::map<std::string, ReportFigure> split_ground_truths(const std::string& motions_path,
+                                                        const std::vector<PromptSpec>& prompts,
+                                                        const std::vector<PromptSource>& sources);
+
 void write_generate_report(const std::string& path, const std::vector<Json>& entries, const Skeleton& sk,
                            double fps, const std::vector<ChartGroup>& curves,
                            const std::map<std::string, ReportFigure>& truths = {});
