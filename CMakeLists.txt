@@ -30,6 +30,10 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# libzip through pkg-config: Debian's libzip CMake package also imports its command-line
+# tools, which libzip-dev does not install.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_library(SENTENCEPIECE_LIB sentencepiece REQUIRED)
 find_library(SENTENCEPIECE_TRAIN_LIB sentencepiece_train REQUIRED)
 find_path(SENTENCEPIECE_INCLUDE sentencepiece_processor.h REQUIRED)

@@ -12,7 +12,7 @@ packages=(
   libspdlog-dev libyaml-cpp-dev
   libsentencepiece-dev
   libgtest-dev
-  zlib1g-dev
+  zlib1g-dev libzip-dev
   python3 python3-numpy python3-h5py python3-torch python3-scipy python3-pil
   chromium                 # report.html is tested in a real browser, headless
 )

@@ -12,6 +12,7 @@ run:
 data:
   source: humanml3d
   root: /data/HumanML3D        # joints/, texts/, train.txt, val.txt, test.txt
+                               # (no joints/? source: amass makes them from AMASS: README)
   input: joints                # raw (T, 52|22, 3) joints; features: new_joint_vecs/
   mirror: true                 # make the M ids from joints when they are absent
   stats: meta                  # T2M-GPT / MotionGPT normalization (evaluator meta, /25)

@@ -22,6 +22,9 @@ inline bool is_valid_utf8(const std::string& s) { return first_invalid_utf8(s) =
 // message quoting bad text is itself valid UTF-8.
 std::string escape_invalid_utf8(const std::string& s);
 
+// Appends the UTF-8 encoding of code point `cp` (<= U+10FFFF, not a surrogate).
+void append_utf8(std::string& out, uint32_t cp);
+
 // Throws mg::Error (BadInput) naming `file` and `line` (1-based) when `text`, a line of
 // a text file, is not valid UTF-8: the message quotes it with the bad bytes escaped.
 void require_utf8_line(const std::string& text, const std::string& file, int64_t line);

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "dataprep/layout/caption_side_file.h"
 
 namespace mg {
 namespace {
@@ -97,7 +98,7 @@ std::vector<std::string> bvh_input_files(const BvhOptions& opts) {
 std::vector<RawClip> read_bvh_dir(const BvhOptions& opts) {
   const std::vector<std::string> files = list_bvh_files(opts);
   std::map<std::string, std::vector<Caption>> captions;
-  if (!opts.captions.empty()) captions = read_bvh_captions(opts.captions);
+  if (!opts.captions.empty()) captions = read_caption_side_file(opts.captions);
   std::vector<RawClip> clips;
   for (const std::string& f : files) {
     clips.push_back(read_bvh_clip(f, opts.scale));

@@ -88,12 +88,6 @@ std::vector<double> bvh_to_smpl22(const BvhMotion& m, double scale, int64_t* fra
 // One BVH file -> RawClip (id = file stem, 22 joints, metres, 20 fps, no captions).
 RawClip read_bvh_clip(const std::string& path, double scale = 0);
 
-// Side file of captions: one line per caption, "<file stem>#<caption>", optionally
-// followed by "#<tokens>#<start>#<end>" as in HumanML3D texts; blank lines and lines
-// starting with '//' are skipped. A stem may have several lines. Throws mg::Error naming
-// the file and line for a line without '#', an empty stem or caption, bad start/end.
-std::map<std::string, std::vector<Caption>> read_bvh_captions(const std::string& path);
-
 // Every *.bvh in opts.dir (sorted by name) -> RawClips with the captions of opts.captions
 // (if set). A clip without caption lines gets no captions (prepare decides: skip with a
 // counted warning, as HumanML3D does). Throws mg::Error for an empty or missing folder, a

@@ -7,34 +7,17 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/strings.h"
 #include "core/utf8.h"
 
 namespace mg {
 
 namespace {
 
-std::string strip(const std::string& s) {
-  size_t b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  size_t e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_hash(const std::string& s) {
-  std::vector<std::string> out;
-  size_t pos = 0;
-  while (true) {
-    size_t h = s.find('#', pos);
-    out.push_back(s.substr(pos, h == std::string::npos ? std::string::npos : h - pos));
-    if (h == std::string::npos) return out;
-    pos = h + 1;
-  }
-}
-
 // Python float(str) for the values the dataset writes: "0.0", "3.5", "nan".
 double parse_seconds(const std::string& text, const std::string& file, int64_t row,
                      const char* field) {
-  std::string t = strip(text);
+  std::string t = trim(text);
   // A nan start/end is 0.0 (docs/motion-representation.md#dataset-layout).
   if (t == "nan" || t == "NaN") return 0.0;
   errno = 0;
@@ -51,15 +34,15 @@ double parse_seconds(const std::string& text, const std::string& file, int64_t r
 
 Caption parse_caption_line(const std::string& line, const std::string& file, int64_t row) {
   require_utf8_line(line, file, row);  // motions.h5 stores captions as UTF-8
-  std::vector<std::string> f = split_hash(strip(line));
+  std::vector<std::string> f = split(trim(line), '#');
   if (f.size() != 4)
     throw bad_input("expected 4 '#'-separated fields (caption#tokens#start#end), got " +
                     std::to_string(f.size()))
         .file(file).row(row);
   Caption c;
-  c.text = strip(f[0]);
+  c.text = trim(f[0]);
   if (c.text.empty()) throw bad_input("empty caption").file(file).field("caption").row(row);
-  c.tokens = strip(f[1]);
+  c.tokens = trim(f[1]);
   c.start = parse_seconds(f[2], file, row, "start");
   c.end = parse_seconds(f[3], file, row, "end");
   return c;
@@ -76,7 +59,7 @@ std::vector<Caption> read_caption_file(const std::string& path) {
     std::string line = text.substr(pos, nl - pos);
     pos = nl + 1;
     ++row;
-    if (strip(line).empty()) continue;
+    if (trim(line).empty()) continue;
     out.push_back(parse_caption_line(line, path, row));
   }
   return out;

@@ -1,2 +1,3 @@
-# NumPy .npy reader (format 1.0/2.0/3.0) and atomic writer (format 1.0).
-mg_component(dataprep_npy DEPS mg_core)
+# NumPy .npy reader (format 1.0/2.0/3.0) and atomic writer (format 1.0); .npz archives
+# (np.savez) through libzip.
+mg_component(dataprep_npy DEPS mg_core PkgConfig::LIBZIP)

@@ -98,15 +98,29 @@ std::vector<int64_t> parse_shape(const std::string& t, const DictParser& p) {
   return shape;
 }
 
+// Text dtypes ('<U<n>' UTF-32, '|S<n>' bytes) are parsed so that an archive's string
+// members (AMASS `gender`) can be read; numeric readers refuse them.
+int64_t text_item_size(const std::string& dtype) {
+  if (dtype.size() < 3 || (dtype.compare(0, 2, "<U") != 0 && dtype.compare(0, 2, "|S") != 0)) return 0;
+  int64_t n = 0;
+  for (size_t i = 2; i < dtype.size(); ++i) {
+    if (!std::isdigit(static_cast<unsigned char>(dtype[i])) || n > 4096) return 0;
+    n = n * 10 + (dtype[i] - '0');
+  }
+  return n == 0 ? 0 : (dtype[0] == '<' ? 4 * n : n);
+}
+
 int64_t item_size_of(const std::string& dtype, const std::string& path) {
-  if (dtype == "<f4" || dtype == "<i4") return 4;
-  if (dtype == "<f8" || dtype == "<i8") return 8;
+  if (dtype == "<f4" || dtype == "<i4" || dtype == "<u4") return 4;
+  if (dtype == "<f8" || dtype == "<i8" || dtype == "<u8") return 8;
   if (dtype == "<i2") return 2;
+  if (int64_t n = text_item_size(dtype)) return n;
   if (!dtype.empty() && dtype[0] == '>')
     throw bad_input("big-endian dtype '" + dtype + "' is not supported")
         .file(path).field("descr").hint("convert with numpy: a.astype(a.dtype.newbyteorder('<'))");
   throw bad_input("unsupported dtype '" + dtype + "'")
-      .file(path).field("descr").hint("expected <f4, <f8, <i8, <i4 or <i2");
+      .file(path).field("descr").hint(dtype == "|O" ? "a pickled object array: save it as numbers or text"
+                                                    : "expected <f4, <f8, <i8, <i4, <i2, <u8 or <u4");
 }
 
 uint32_t little_u32(const std::string& b, size_t at, int bytes) {

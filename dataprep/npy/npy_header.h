@@ -15,4 +15,10 @@ NpyHeader parse_header(const std::string& bytes, int64_t file_size, const std::s
 // that the data starts at a multiple of 64 bytes.
 std::string format_header(const std::string& dtype, const std::vector<int64_t>& shape);
 
+// The dtype check read_npy_real makes, for readers of .npy data held elsewhere (npz.h).
+void require_real(const NpyHeader& h, const std::string& label, const std::string& what);
+// The header's data block at `data` (numeric dtypes) converted to double, `out` holding
+// the shape's element count.
+void decode_values(const NpyHeader& h, const char* data, double* out);
+
 }  // namespace mg::npy_detail

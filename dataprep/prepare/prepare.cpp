@@ -29,6 +29,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 PreparedSource load_source(const PrepareOptions& opts) {
   if (opts.source == "humanml3d" || opts.source == "kit") return load_layout_source(opts);
   if (opts.source == "bvh") return load_bvh_source(opts);
+  if (opts.source == "amass") return load_amass_source(opts);
   if (opts.source == "synthetic") return load_synthetic_source(opts);
   throw bad_input("unknown source '" + opts.source + "'").field("data.source");
 }
@@ -102,6 +103,18 @@ void check_prepare_options(const PrepareOptions& o) {
     throw bad_input("no such folder: " + o.root).field("data.root");
   if (o.source == "bvh" && o.bvh.dir.empty())
     throw bad_input("data.source: bvh needs the folder of .bvh files").field("data.bvh.dir");
+  if (o.source == "amass") {
+    if (o.amass.dir.empty())
+      throw bad_input("data.source: amass needs the AMASS folder").field("data.amass.dir");
+    if (!std::filesystem::is_directory(o.amass.dir))
+      throw bad_input("no such folder: " + o.amass.dir).field("data.amass.dir");
+    if (!o.amass.index.empty() && o.root.empty())
+      throw bad_input("data.amass.index needs the HumanML3D folder for texts/ and the split lists")
+          .field("data.root");
+    if (!o.amass.index.empty() && !o.amass.captions.empty())
+      throw bad_input("with data.amass.index the captions are HumanML3D's texts/ in data.root")
+          .field("data.amass.captions");
+  }
   if (o.mirror && o.input == "features")
     throw bad_input("mirroring needs joints: there is no exact feature-space mirror")
         .field("data.mirror").hint("use data.input: joints, or ship the M files in new_joint_vecs/");
@@ -165,6 +178,15 @@ std::vector<std::string> prepare_inputs(const PrepareOptions& opts) {
     for (const std::string& name : split_names()) in.push_back(opts.root + "/" + name + ".txt");
     in.push_back(opts.root + (opts.input == "joints" ? "/joints" : "/new_joint_vecs"));
     in.push_back(opts.annotations.empty() ? opts.root + "/texts" : opts.annotations);
+  } else if (opts.source == "amass") {
+    const AmassOptions& a = opts.amass;
+    for (const std::string* p : {&a.dir, &a.index, &a.humanact12, &a.male_model, &a.female_model,
+                                 &a.neutral_model, &a.captions})
+      if (!p->empty()) in.push_back(*p);
+    if (!a.index.empty()) {
+      for (const std::string& name : split_names()) in.push_back(opts.root + "/" + name + ".txt");
+      in.push_back(opts.root + "/texts");
+    }
   } else if (opts.source == "bvh" && !opts.bvh.dir.empty()) {
     std::error_code ec;
     if (std::filesystem::is_directory(opts.bvh.dir, ec)) in = bvh_input_files(opts.bvh);

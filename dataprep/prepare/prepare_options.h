@@ -26,8 +26,21 @@ struct BvhOptions {
   double scale = 0.0;          // metres per BVH unit; 0 = CMU default (0.056444)
 };
 
+// AMASS SMPL+H G sequences (docs/motion-representation.md#from-amass-to-joints).
+struct AmassOptions {
+  std::string dir;             // AMASS root: <dataset>/<subject>/<name>_poses.npz
+  std::string index;           // HumanML3D index.csv (configs/humanml3d_amass/index.csv):
+                               // its rows, ids and crops, captions and splits from data.root;
+                               // empty: every *.npz under dir is one clip
+  std::string humanact12;      // folder of HumanAct12 joint .npy files (index rows humanact12/...)
+  std::string male_model;      // SMPL-H model.npz per gender (the user's files)
+  std::string female_model;
+  std::string neutral_model;   // optional: neutral sequences use the female model without it
+  std::string captions;        // without index: "<clip id>#<caption>" side file
+};
+
 struct PrepareOptions {
-  std::string source = "synthetic";  // humanml3d | kit | bvh | synthetic
+  std::string source = "synthetic";  // humanml3d | kit | bvh | amass | synthetic
   std::string root;                  // dataset folder (humanml3d / kit layouts)
   std::string input = "joints";      // joints (raw positions, extracted here) | features
   bool mirror = false;               // make `M` ids from joints when the files lack them
@@ -43,6 +56,7 @@ struct PrepareOptions {
   std::string output = "motions.h5"; // relative to run.work_dir
   SyntheticOptions synthetic;
   BvhOptions bvh;
+  AmassOptions amass;
 };
 
 }  // namespace mg

@@ -15,7 +15,7 @@
 namespace mg {
 
 struct PreparedSource {
-  std::string dataset;                               // humanml3d | kit | bvh | synthetic
+  std::string dataset;                               // humanml3d | kit | bvh | amass | synthetic
   const Skeleton* skeleton = nullptr;                // extraction constants, fps
   std::vector<std::array<double, 3>> offsets;        // (J) target offsets for retargeting
   // Exactly one of the two is filled: raw joints to extract, or features taken as-is.
@@ -30,6 +30,8 @@ struct PreparedSource {
 PreparedSource load_layout_source(const PrepareOptions& opts);
 // BVH folder (dataprep/bvh) and the synthetic generator (dataprep/synthetic).
 PreparedSource load_bvh_source(const PrepareOptions& opts);
+// AMASS sequences (dataprep/amass): by HumanML3D's index.csv, or a folder of .npz clips.
+PreparedSource load_amass_source(const PrepareOptions& opts);
 PreparedSource load_synthetic_source(const PrepareOptions& opts);
 
 // Adds the mirror copy "M<id>" of every raw clip that has none, in its twin's splits

@@ -3,7 +3,7 @@
 namespace mg::config {
 
 void bind(Binder& b, PrepareOptions& o) {
-  b.field("source", o.source).one_of({"humanml3d", "kit", "bvh", "synthetic"});
+  b.field("source", o.source).one_of({"humanml3d", "kit", "bvh", "amass", "synthetic"});
   b.field("root", o.root);
   b.field("input", o.input).one_of({"joints", "features"});
   b.field("mirror", o.mirror);
@@ -27,6 +27,15 @@ void bind(Binder& b, PrepareOptions& o) {
     s.field("dir", o.bvh.dir);
     s.field("captions", o.bvh.captions);
     s.field("scale", o.bvh.scale).min(0.0);
+  });
+  b.section("amass", [&](Binder& s) {
+    s.field("dir", o.amass.dir);
+    s.field("index", o.amass.index);
+    s.field("humanact12", o.amass.humanact12);
+    s.field("male_model", o.amass.male_model);
+    s.field("female_model", o.amass.female_model);
+    s.field("neutral_model", o.amass.neutral_model);
+    s.field("captions", o.amass.captions);
   });
 }
 

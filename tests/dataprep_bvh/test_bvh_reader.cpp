@@ -9,6 +9,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "dataprep/bvh/bvh_reader.h"
+#include "dataprep/layout/caption_side_file.h"
 #include "dataprep/motion/features.h"
 #include "tests/common/test_env.h"
 #include "tests/dataprep_bvh/bvh_test_util.h"
@@ -169,7 +170,7 @@ TEST(BvhReader, CaptionSideFile) {
   write_text(dir / "c.txt",
              "// captions\n131_01#a person walks forward and stops.\n\n"
              "131_01#someone takes a few steps#a/DET#0.5#2.0\n131_03 # a person hops\r\n");
-  const auto caps = read_bvh_captions(dir / "c.txt");
+  const auto caps = read_caption_side_file(dir / "c.txt");
   ASSERT_EQ(caps.size(), 2u);
   ASSERT_EQ(caps.at("131_01").size(), 2u);
   EXPECT_EQ(caps.at("131_01")[0].text, "a person walks forward and stops.");
@@ -178,12 +179,12 @@ TEST(BvhReader, CaptionSideFile) {
   EXPECT_DOUBLE_EQ(caps.at("131_01")[1].end, 2.0);
   EXPECT_EQ(caps.at("131_03")[0].text, "a person hops");
   const std::pair<const char*, const char*> bad[] = {
-      {"131_01#ok\n131_01 no hash\n", "line 2"}, {"#caption\n", "empty file stem"},
-      {"a#\n", "empty caption"}, {"a#b#t#zero#1\n", "not a time"}, {"a#b#c\n", "2 or 5"}};
+      {"131_01#ok\n131_01 no hash\n", "line 2"}, {"#caption\n", "empty clip id"},
+      {"a#\n", "empty caption"}, {"a#b#t#zero#1\n", "not a number of seconds"}, {"a#b#c\n", "2 or 5"}};
   for (const auto& [text, want] : bad) {
     write_text(dir / "bad.txt", text);
     try {
-      read_bvh_captions(dir / "bad.txt");
+      read_caption_side_file(dir / "bad.txt");
       ADD_FAILURE() << text;
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
