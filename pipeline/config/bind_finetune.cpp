@@ -14,6 +14,7 @@ void bind(Binder& b, FinetuneOptions& o) {
   b.field("micro_batch", o.micro_batch).min(1);
   b.field("max_seq_len", o.max_seq_len).min(2);
   b.field("group_by_length", o.group_by_length);
+  b.field("activation_checkpointing", o.activation_checkpointing);
   b.field("loss_on", o.loss_on).one_of({"response", "all"});
   b.field("answer_noise", o.answer_noise).min(0.0).max(0.9);
   b.field("lr", o.lr).greater_than(0.0);

@@ -61,13 +61,15 @@ Stage make_lm_command() {
              {"out", "output .npy for the logits", true, "logits.npy"},
              {"greedy", "number of greedy tokens to generate", true, "0"},
              {"device", "cpu or cuda", true, "cpu"},
-             {"dtype", "compute dtype: auto, float32, bfloat16", true, "auto"}};
+             {"dtype", "compute dtype: auto, float32, bfloat16", true, "auto"},
+             {"weights", "frozen weights: auto, float32, bfloat16, int8", true, "auto"}};
   s.run = [](const Config&, const StageArgs& a) {
     if (a.get("model").empty()) throw bad_input("--model DIR is required").field("lm");
     LmCheckRequest rq;
     rq.model.dir = a.get("model");
     rq.model.tokenizer = a.get("tokenizer");
     rq.model.compute_dtype = a.get("dtype");
+    rq.model.weights_dtype = a.get("weights");
     rq.adapter_dir = a.get("adapter");
     const std::string text = a.get("text");
     if (a.get("ids").empty() == text.empty()) throw bad_input("give exactly one of --ids and --text").field("lm");

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "dataprep/amass/humanml3d_index.h"
 #include "dataprep/npy/npy.h"
+#include "dataprep/h5/motions_file.h"
 #include "dataprep/prepare/prepare.h"
 #include "dataprep/prepare/prepare_source.h"
 #include "tests/dataprep_amass/amass_test_util.h"
@@ -129,6 +130,22 @@ TEST(AmassIndex, ClipsAreUpstreamsCropsAndMirrors) {
   EXPECT_EQ(by_id.at("M000003")->captions.at(0).text, "own mirror caption");
   EXPECT_EQ(by_id.at("M000000")->captions.at(0).text, "a person moves to the right");
   EXPECT_EQ(src.splits.at("test").back(), "M000008");
+}
+
+TEST(AmassIndex, PrepareWritesTheClipsToMotionsH5) {
+  MG_REQUIRE_FIXTURES();
+  MG_REQUIRE_PYTHON("numpy");
+  IndexSetup s;
+  ASSERT_TRUE(make_index_setup(s));
+  const PrepareReport r = run_prepare(s.opts, s.dir / "motions.h5");
+  const MotionsFile m = read_motions(s.dir / "motions.h5");
+  EXPECT_EQ(m.dataset, "amass");
+  EXPECT_EQ(m.feature_dim, 263);
+  // 16 clips made; every one has 40 <= rows < 200 here.
+  EXPECT_EQ(r.clips, 16);
+  EXPECT_EQ(m.clips(), 16);
+  EXPECT_EQ(r.skipped, 2);  // 000009 and M000009: their source is missing
+  EXPECT_EQ(m.splits.at("test").size(), 5u);
 }
 
 // What a config gets wrong is named by its key, before anything is read.

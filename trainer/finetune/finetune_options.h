@@ -28,6 +28,10 @@ struct FinetuneOptions {
   int micro_batch = 4;             // examples per forward/backward on one rank
   int max_seq_len = 512;           // longer sequences are truncated (reference block_size)
   bool group_by_length = false;    // sort each step's examples by length: less padding
+  // Keep each decoder layer's input only and recompute its activations in the backward
+  // (exact: the same loss and gradients; docs/method.md#memory-modes). Less memory, one
+  // more forward's time.
+  bool activation_checkpointing = false;
   std::string loss_on = "response";  // response (paper Eq. 4: answer + EOS) | all (reference code)
   // Share of the answer's code tokens that the model's input shows as a random code token
   // (T2M-GPT's 1 - pkeep; the targets stay true, docs/method.md#answer-noise): a

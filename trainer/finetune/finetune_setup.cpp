@@ -72,6 +72,7 @@ FinetuneInputs load_finetune_inputs(const FinetuneJob& job, int world_size) {
     check_token_ids(nonempty_split(in.data, o.val_split, job.instructions_path, "finetune.val_split"),
                     config.vocab_size, job.instructions_path, o.val_split);
   in.llama = load_llama(job.model_dir, job.model, &job.lora, job.device);
+  in.llama.model->set_activation_checkpointing(o.activation_checkpointing);
   return in;
 }
 

@@ -40,8 +40,7 @@ void AdaptedLinear::add_lora(int64_t rank, double alpha, double dropout, torch::
 }
 
 torch::Tensor AdaptedLinear::forward(const torch::Tensor& x) {
-  const torch::Tensor& w = merged_.defined() ? merged_ : weight_;
-  torch::Tensor y = frozen_linear(x, w.scalar_type() == x.scalar_type() ? w : w.to(x.scalar_type()));
+  torch::Tensor y = merged_.defined() ? frozen_product(x, merged_) : frozen_product(x, weight_, scales_);
   if (!has_lora() || merged()) return y;
   torch::Tensor xl = x.to(lora_a_.scalar_type());
   if (dropout_ > 0 && is_training()) xl = torch::dropout(xl, dropout_, true);
@@ -50,14 +49,26 @@ torch::Tensor AdaptedLinear::forward(const torch::Tensor& x) {
 }
 
 torch::Tensor AdaptedLinear::effective_weight() const {
-  if (!has_lora()) return weight_;
   torch::NoGradGuard no_grad;
+  if (quantized()) {
+    torch::Tensor w = weight_.to(torch::kFloat32).mul_(scales_.unsqueeze(1));
+    return has_lora() ? w.add_(torch::mm(lora_b_, lora_a_).mul(scale_).to(torch::kFloat32)) : w;
+  }
+  if (!has_lora()) return weight_;
   const auto wide = lora_a_.scalar_type();
   return (weight_.to(wide) + torch::mm(lora_b_, lora_a_).mul(scale_)).to(weight_.scalar_type());
 }
 
 void AdaptedLinear::merge() {
-  if (has_lora() && !merged()) merged_ = effective_weight();
+  if (has_lora() && !merged() && !quantized()) merged_ = effective_weight();
+}
+
+void AdaptedLinear::quantize_int8() {
+  if (quantized()) return;
+  if (merged()) throw internal_error("quantize_int8 of a merged projection");
+  auto [codes, scales] = quantize_int8_rows(weight_);
+  weight_ = codes;
+  scales_ = scales;
 }
 
 void AdaptedLinear::unmerge() { merged_ = torch::Tensor(); }

@@ -159,7 +159,12 @@ torch::Tensor LlamaModel::forward_hidden(const torch::Tensor& tokens, const torc
   torch::Tensor mask = torch::zeros({B, T, T}, torch::dtype(compute_).device(dev))
                            .masked_fill(allowed.logical_not(), -INFINITY).view({B, 1, 1, T, T});
   auto [cos, sin] = rope_tables(ar.view({1, T}).expand({B, T}));
-  for (int64_t l = 0; l < int64_t(layers_.size()); ++l) x = block(l, x, cos, sin, mask, nullptr, {});
+  const bool checkpoint = checkpointing_ && torch::GradMode::is_enabled();
+  // A Function's output records a backward only when an input needs a gradient: the
+  // frozen embedding's rows are made to, or no layer's LoRA would get one.
+  if (checkpoint && !x.requires_grad()) x = x.detach().requires_grad_(true);
+  for (int64_t l = 0; l < int64_t(layers_.size()); ++l)
+    x = checkpoint ? checkpointed_block(l, x, cos, sin, mask) : block(l, x, cos, sin, mask, nullptr, {});
   return rms_norm(x, final_norm_);
 }
 
@@ -294,6 +299,23 @@ void LlamaModel::set_base_trainable(bool on) {
     }
     w.set_requires_grad(on);
   }
+}
+
+void LlamaModel::quantize_projections_int8(const std::function<void(const torch::Tensor&)>& done_with) {
+  torch::NoGradGuard no_grad;
+  for (auto& layer : layers_) {
+    for (auto& [name, p] : layer.proj) {
+      const torch::Tensor original = p->weight_;
+      p->quantize_int8();
+      if (done_with && !p->weight_.is_same(original)) done_with(original);
+    }
+    layer.input_norm = layer.input_norm.clone();
+    layer.post_norm = layer.post_norm.clone();
+  }
+  const bool tied = head_.is_same(embed_);
+  embed_ = embed_.clone();
+  head_ = tied ? embed_ : head_.clone();
+  final_norm_ = final_norm_.clone();
 }
 
 std::vector<std::pair<std::string, torch::Tensor>> LlamaModel::export_weights(

@@ -32,6 +32,15 @@ const std::vector<std::string>& lora_target_names();
 // take decode_gemv, which streams W at memory speed; everything else is torch::linear.
 torch::Tensor frozen_linear(const torch::Tensor& x, const torch::Tensor& w);
 
+// y = x W^T for a frozen W stored in another dtype than x's, or as int8 codes with
+// per-output-row float32 `scales` (W = codes * scale): W is cast or dequantized for the
+// product and again in the backward, never kept in x's dtype (frozen_product.cpp says
+// why). A W already in x's dtype without scales is frozen_linear.
+torch::Tensor frozen_product(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& scales = {});
+// Per-output-channel absmax int8: scale_r = max_i |W_ri| / 127, codes = round(W / scale)
+// (|error| <= scale_r / 2 per element). Returns (codes (out, in) int8, scales (out) float32).
+std::pair<torch::Tensor, torch::Tensor> quantize_int8_rows(const torch::Tensor& w);
+
 // A frozen projection y = x W^T with an optional LoRA branch
 // y += (alpha/r) * B(A(dropout(x))), evaluated in the LoRA dtype (PEFT's math).
 class AdaptedLinear : public torch::nn::Module {
@@ -52,8 +61,14 @@ class AdaptedLinear : public torch::nn::Module {
   torch::Tensor effective_weight() const;
   void set_alpha(double alpha) { scale_ = alpha / double(lora_a_.size(0)); }
   double scale() const { return scale_; }
+  // Replaces W by its int8 codes and per-row scales (quantize_int8_rows). A quantized
+  // projection is not merged (merge() keeps the LoRA branch: a merged copy would be a
+  // float weight again); effective_weight() is then float32.
+  void quantize_int8();
+  bool quantized() const { return scales_.defined(); }
 
-  torch::Tensor weight_;   // (out, in) frozen base weight, storage dtype
+  torch::Tensor weight_;   // (out, in) frozen base weight, storage dtype (int8 codes when quantized)
+  torch::Tensor scales_;   // (out) float32 when quantized, else undefined
   torch::Tensor merged_;   // (out, in) W + scale*B*A while merged, else undefined
   torch::Tensor lora_a_;   // (r, in) trainable
   torch::Tensor lora_b_;   // (out, r) trainable
@@ -119,11 +134,25 @@ class LlamaModel : public torch::nn::Module {
   // memory of its own, so a base mapped from its file can be trained too.
   std::vector<std::pair<std::string, torch::Tensor>> base_parameters() const;
   void set_base_trainable(bool on);
+  // model.weights_dtype: int8 — every projection of every layer to int8 codes and
+  // per-row scales (embedding, head and norms keep their dtype), and every tensor that
+  // still aliases the checkpoint's mapping copied, so the mapping (and the file pages it
+  // holds resident) goes once the loader lets it go. `done_with(w)` is called with each
+  // projection's original weight once its codes exist (the loader drops its pages then,
+  // so the peak holds one projection in both forms, not the whole base).
+  void quantize_projections_int8(const std::function<void(const torch::Tensor&)>& done_with = nullptr);
+  // finetune.activation_checkpointing: while gradients are recorded, each decoder layer
+  // keeps only its input; its activations are recomputed in the backward, with the
+  // random state of its forward (LoRA dropout), so loss and gradients equal those
+  // without it (checkpointed_block.cpp).
+  void set_activation_checkpointing(bool on) { checkpointing_ = on; }
+  bool activation_checkpointing() const { return checkpointing_; }
   const LlamaConfig& config() const { return config_; }
   torch::Device device() const { return embed_.device(); }
   torch::ScalarType compute_dtype() const { return compute_; }
 
  private:
+  friend struct CheckpointedBlock;
   struct Layer {
     torch::Tensor input_norm;   // (H)
     torch::Tensor post_norm;    // (H)
@@ -135,6 +164,9 @@ class LlamaModel : public torch::nn::Module {
                       const torch::Tensor& write_pos);
   torch::Tensor rms_norm(const torch::Tensor& x, const torch::Tensor& w) const;
   std::pair<torch::Tensor, torch::Tensor> rope_tables(const torch::Tensor& positions) const;
+  // block() through CheckpointedBlock (checkpointed_block.cpp).
+  torch::Tensor checkpointed_block(int64_t l, const torch::Tensor& x, const torch::Tensor& cos,
+                                   const torch::Tensor& sin, const torch::Tensor& mask);
 
   LlamaConfig config_;
   torch::ScalarType compute_;
@@ -144,6 +176,7 @@ class LlamaModel : public torch::nn::Module {
   torch::Tensor final_norm_;  // (H)
   torch::Tensor head_;        // (V, H); aliases embed_ when tied
   torch::Tensor inv_freq_;    // (hd/2) float32
+  bool checkpointing_ = false;
 };
 
 // Loads an HF model folder (config.json + model.safetensors or sharded index) onto

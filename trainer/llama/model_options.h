@@ -13,9 +13,12 @@ struct ModelOptions {
   // SentencePiece model; empty = <dir>/tokenizer.model.
   std::string tokenizer;
   // How the frozen base weights are held: "auto" keeps the checkpoint's dtype (on CPU
-  // the tensors then alias the memory-mapped file: no copy), or float32 | bfloat16.
+  // the tensors then alias the memory-mapped file: no copy), or float32 | bfloat16; int8:
+  // the layers' projections as int8 codes with per-row scales, dequantized per product
+  // (embedding, head and norms keep the checkpoint's dtype; docs/method.md#memory-modes).
   std::string weights_dtype = "auto";
-  // Activations / matmul dtype: "auto" = the weights' dtype, or float32 | bfloat16
+  // Activations / matmul dtype: "auto" = the weights' dtype (bf16 weights on a CPU
+  // without bf16 arithmetic: float32; float16 on CPU: float32), or float32 | bfloat16
   // (float64 is accepted for numerical tests on CPU). LoRA A/B are float32 regardless
   // (float64 when computing in float64).
   std::string compute_dtype = "auto";

@@ -23,4 +23,13 @@ torch::Device resolve_device(const std::string& name, int local_rank) {
   return *dev;
 }
 
+bool cpu_has_bf16_arithmetic() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512bf16") || __builtin_cpu_supports("amx-bf16");
+#else
+  return false;
+#endif
+}
+
 }  // namespace mg

@@ -11,4 +11,8 @@ namespace mg {
 // build or machine does not have.
 torch::Device resolve_device(const std::string& name, int local_rank = 0);
 
+// Whether this CPU has bfloat16 arithmetic (AVX512-BF16 or AMX-BF16): without it bf16
+// products are emulated and slower than float32 (docs/method.md#memory-modes).
+bool cpu_has_bf16_arithmetic();
+
 }  // namespace mg
