@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/common/bench_util.h"
 #include "core/parallel_for.h"
 #include "dataprep/amass/amass_sequence.h"
 #include "dataprep/amass/body_model.h"
@@ -21,13 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 const std::string kPython = "/usr/bin/python3 ";
-
-std::string cpu_name() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
-}
 
 int run(const std::string& cmd) {
   const int rc = std::system(cmd.c_str());
@@ -80,7 +74,7 @@ int main(int argc, char** argv) {
   const mg::BodyModel m = mg::load_body_model(dir + "/model.npz");
   int64_t frames = 0;
   cpp_seconds(seqs, m, 52, 2, 1, &frames);  // warm the page cache for both sides
-  std::printf("CPU: %s\n", cpu_name().c_str());
+  std::printf("CPU: %s\n", mg::bench::cpu_name().c_str());
   std::printf("%d sequences x %d s at 120 fps (np.savez, %.1f MB each) -> %lld frames at 20 fps\n", n, seconds,
               double(std::filesystem::file_size(seqs[0])) / 1e6, (long long)frames);
   std::printf("| joints | path | seconds | frames/s | vs NumPy |\n|---|---|---|---|---|\n");

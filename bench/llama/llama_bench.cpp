@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "bench/common/baseline_env.h"
+#include "bench/common/bench_util.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/runtime/start_runtime.h"
 
@@ -29,16 +30,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string run_capture(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  pclose(p);
-  return out;
 }
 
 // Best fp32 GEMM rate over a few 2048^3 products into a preallocated result: the
@@ -133,7 +124,7 @@ double eager_train_tokens_per_s(const std::string& env, const LlamaConfig& c, co
                           std::to_string(c.vocab_size) + " " + std::to_string(T) + " " + std::to_string(B) + " " +
                           std::to_string(lo.rank) + " " + std::to_string(iters) + " " +
                           std::to_string(torch::get_num_threads()) + " 2>&1";
-  const std::string out = run_capture(cmd);
+  const std::string out = bench::run_capture(cmd);
   const auto pos = out.find("tokens_per_s ");
   if (pos == std::string::npos) {
     std::cerr << "eager baseline failed:\n" << out << "\n";
@@ -174,30 +165,17 @@ std::pair<double, double> generation_tokens_per_s(const std::string& dir, int64_
   return {with_cache, double(n) / total};
 }
 
-int64_t status_kib(const char* key) {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind(key, 0) == 0) return std::stoll(line.substr(std::string(key).size()));
-  return -1;
-}
-
 // Child mode: load (weights stay bf16, mmap'd), then one short forward that touches
 // every weight; print the high-water marks.
 int load_rss_child(const std::string& dir) {
-  const int64_t before = status_kib("VmRSS:");
+  const int64_t before = bench::status_kib("VmRSS:");
   LoadedLlama m = load_llama(dir, ModelOptions(), nullptr);
-  const int64_t after_load = status_kib("VmHWM:");
+  const int64_t after_load = bench::status_kib("VmHWM:");
   torch::NoGradGuard g;
   m.model->forward(torch::ones({1, 8}, torch::kInt64));
   std::printf("rss_before_kib %lld\nhwm_load_kib %lld\nhwm_forward_kib %lld\n", (long long)before,
-              (long long)after_load, (long long)status_kib("VmHWM:"));
+              (long long)after_load, (long long)bench::status_kib("VmHWM:"));
   return 0;
-}
-
-int64_t field_of(const std::string& out, const std::string& key) {
-  const auto pos = out.find(key + " ");
-  return pos == std::string::npos ? -1 : std::stoll(out.substr(pos + key.size() + 1));
 }
 
 void print_row(const std::string& what, const std::string& ours, const std::string& base, double ratio,
@@ -272,9 +250,9 @@ int main(int argc, char** argv) {
     uint64_t bytes = 0;
     for (const auto& e : fs::directory_iterator(dir))
       if (e.path().extension() == ".safetensors") bytes += fs::file_size(e.path());
-    const std::string out = run_capture(std::string(argv[0]) + " --load-rss " + dir);
-    const double load = double(field_of(out, "hwm_load_kib")) * 1024, fwd = double(field_of(out, "hwm_forward_kib")) * 1024;
-    const double before = double(field_of(out, "rss_before_kib")) * 1024;
+    const std::string out = bench::run_capture(std::string(argv[0]) + " --load-rss " + dir);
+    const double load = double(bench::field_of(out, "hwm_load_kib")) * 1024, fwd = double(bench::field_of(out, "hwm_forward_kib")) * 1024;
+    const double before = double(bench::field_of(out, "rss_before_kib")) * 1024;
     std::printf("checkpoint: %lld parameters, %.2f GB bf16 in %s\n", (long long)base_parameter_count(big),
                 double(bytes) / 1e9, dir.c_str());
     print_row("peak RSS after load (vs file size)", num(load / 1e9, "GB"), num(double(bytes) / 1e9, "GB"),

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/common/bench_util.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/runtime/start_runtime.h"
 
@@ -26,6 +27,11 @@ namespace fs = std::filesystem;
 
 namespace mg {
 namespace {
+
+using bench::cpu_name;
+using bench::field_of;
+using bench::run_capture;
+using bench::status_kib;
 
 LlamaConfig seven_b(int64_t layers) {
   LlamaConfig c;
@@ -39,13 +45,6 @@ LlamaConfig seven_b(int64_t layers) {
   c.rms_norm_eps = 1e-6;
   c.tie_word_embeddings = false;
   return c;
-}
-
-int64_t status_kib(const char* key) {
-  std::ifstream f("/proc/self/status");
-  for (std::string line; std::getline(f, line);)
-    if (line.rfind(key, 0) == 0) return std::stoll(line.substr(std::string(key).size()));
-  return -1;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -81,28 +80,6 @@ int child(const std::string& dir, const std::string& mode, int64_t seq, const st
               (long long)before, (long long)after_load, (long long)status_kib("VmHWM:"), load_s, step_s,
               loss.item<double>(), std::sqrt(grad_norm));
   return 0;
-}
-
-std::string run_capture(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  pclose(p);
-  return out;
-}
-
-double field_of(const std::string& out, const std::string& key) {
-  const auto pos = out.find(key + " ");
-  return pos == std::string::npos ? -1 : std::stod(out.substr(pos + key.size() + 1));
-}
-
-std::string cpu_name() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
 }
 
 }  // namespace

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/common/bench_util.h"
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -39,13 +41,6 @@ Result run(const std::string& cmd) {
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
-}
-
-std::string cpu_name() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
 }
 
 std::string config_text(int per_family) {
@@ -122,7 +117,7 @@ int main(int argc, char** argv) {
   if (!measure("this build", MG_MOTIONGPT_BIN, cfg, dir + "/current", runs, timings.back())) return 1;
 
   std::printf("no-op `pipeline run --to tokenize`, %d clips per family (%d clips), %d runs each, on %s\n",
-              per_family, per_family * 10, runs, cpu_name().c_str());
+              per_family, per_family * 10, runs, mg::bench::cpu_name().c_str());
   std::printf("%-12s %10s %12s %12s %8s\n", "binary", "setup s", "first no-op", "median no-op", "ratio");
   const double base = median(timings.front().noop_s);
   for (const Timing& t : timings)
