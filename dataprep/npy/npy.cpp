@@ -118,7 +118,6 @@ void require_real(const NpyHeader& h, const std::string& label, const std::strin
 }
 
 void decode_values(const NpyHeader& h, const char* data, double* out) {
-  require_numeric(h, "");
   convert_block(h.dtype, data, element_count(h.shape), out);
 }
 
