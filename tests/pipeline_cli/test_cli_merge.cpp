@@ -72,6 +72,11 @@ TEST_F(CliMerge, MergedFolderGivesTheAdaptedLogits) {
   auto again = merge(cfg, "--adapter adapter --output merged");
   EXPECT_EQ(again.exit_code, 2) << again.output;
   EXPECT_NE(again.output.find("already exists"), std::string::npos) << again.output;
+
+  // int8 is a training memory mode: the merge is made from the weights as stored.
+  auto int8 = merge(cfg, "--adapter adapter --output merged_int8 --set model.weights_dtype=int8");
+  ASSERT_EQ(int8.exit_code, 0) << int8.output;
+  expect_same_logits(dir_ / "merged_int8");
 }
 
 TEST_F(CliMerge, ShardedBaseGivesTheSameShards) {

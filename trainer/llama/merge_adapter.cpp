@@ -57,7 +57,14 @@ MergeResult merge_adapter(const MergeJob& job) {
   const MergedLayout layout = layout_of_base(job.model.dir);
   LoraOptions lora;
   lora.init_adapter = job.adapter_dir;
-  const LoadedLlama m = load_llama(job.model.dir, job.model, &lora, job.device);
+  // A merged model is written from the base as stored: int8 codes would merge a
+  // quantized copy (a memory mode for training, docs/method.md#memory-modes).
+  ModelOptions model = job.model;
+  if (model.weights_dtype == "int8") {
+    spdlog::info("merge: model.weights_dtype int8 is a training memory mode; merging onto the weights as stored");
+    model.weights_dtype = "auto";
+  }
+  const LoadedLlama m = load_llama(job.model.dir, model, &lora, job.device);
 
   const std::string partial = partial_path(job.output_dir);
   fs::remove_all(partial, ec);
