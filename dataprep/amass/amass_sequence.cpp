@@ -74,11 +74,12 @@ void read_amass_sequence(const std::string& path, AmassSequence& s) {
 int64_t amass_frame_step(const AmassSequence& s) { return std::max<int64_t>(1, int64_t(s.fps / kTargetFps)); }
 
 std::vector<double> amass_joints(const AmassSequence& s, const BodyModel& m, int joints, int threads,
-                                 int64_t* out_frames) {
+                                 int64_t* out_frames, int64_t step) {
   if (joints < 1 || joints > m.joints)
     throw internal_error("amass_joints: " + std::to_string(joints) + " joints of a model of " + std::to_string(m.joints));
   const std::vector<double> rest = shaped_rest_joints(m, s.betas);
-  const int64_t step = amass_frame_step(s), T = (s.frames + step - 1) / step, J = joints;
+  if (step <= 0) step = amass_frame_step(s);
+  const int64_t T = (s.frames + step - 1) / step, J = joints;
   std::vector<double> out(size_t(T * J * 3));
   constexpr int64_t kChunk = 64;  // frames a task: enough work to amortise the hand-out
   parallel_for((T + kChunk - 1) / kChunk, threads, [&](int64_t chunk) {

@@ -37,9 +37,9 @@ void read_amass_sequence(const std::string& path, AmassSequence& s);
 int64_t amass_frame_step(const AmassSequence& s);
 
 // (T', joints, 3) positions of the model's first `joints` joints (52: all; 22: the body
-// joints HumanML3D's features use) in upstream pose_data axes, T' = ceil(T / step),
-// frames computed on `threads` threads.
+// joints HumanML3D's features use) in upstream pose_data axes at frames 0, step, 2 step,
+// ... (T' = ceil(T / step); step 0 = amass_frame_step), computed on `threads` threads.
 std::vector<double> amass_joints(const AmassSequence& s, const BodyModel& m, int joints, int threads,
-                                 int64_t* out_frames);
+                                 int64_t* out_frames, int64_t step = 0);
 
 }  // namespace mg

@@ -7,19 +7,12 @@
 
 #include "core/error.h"
 #include "dataprep/layout/caption_side_file.h"
+#include "dataprep/motion/resample.h"
 
 namespace mg {
 namespace {
 
 constexpr double kTargetFps = 20.0;  // HumanML3D rate (docs/motion-representation.md#conventions)
-
-// The file's frame rate: 1/frame_time, snapped to an integer within 0.1% (CMU writes
-// 0.0083333 for 1/120).
-double source_fps(double frame_time) {
-  const double fps = 1.0 / frame_time;
-  const double rounded = std::round(fps);
-  return rounded > 0 && std::fabs(fps - rounded) <= 1e-3 * rounded ? rounded : fps;
-}
 
 // (F, 22, 3) mapped positions in metres at the source rate.
 std::vector<double> mapped_positions(const BvhMotion& m, const BvhSkeletonMap& map,
@@ -46,20 +39,7 @@ std::vector<double> bvh_to_smpl22(const BvhMotion& m, double scale, int64_t* fra
   if (scale < 0 || !std::isfinite(scale))
     throw bad_input("scale must be positive (0 = the skeleton's default)").file(m.path);
   const std::vector<double> src = mapped_positions(m, map, scale > 0 ? scale : map.default_scale);
-  const double fps = source_fps(m.frame_time);
-  const double duration = static_cast<double>(m.frames - 1) / fps;
-  const int64_t T = static_cast<int64_t>(std::floor(duration * kTargetFps + 1e-9)) + 1;
-  std::vector<double> out(static_cast<size_t>(T) * 66);
-  for (int64_t k = 0; k < T; ++k) {
-    const double s = static_cast<double>(k) * fps / kTargetFps;  // source frame position
-    const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(std::floor(s + 1e-9)), m.frames - 1);
-    const int64_t i1 = std::min<int64_t>(i0 + 1, m.frames - 1);
-    const double w = std::clamp(s - static_cast<double>(i0), 0.0, 1.0);
-    for (int c = 0; c < 66; ++c)
-      out[k * 66 + c] = (1 - w) * src[i0 * 66 + c] + w * src[i1 * 66 + c];
-  }
-  *frames = T;
-  return out;
+  return resample_positions(src, m.frames, 22, snapped_frame_rate(1.0 / m.frame_time), kTargetFps, frames);
 }
 
 RawClip read_bvh_clip(const std::string& path, double scale) {

@@ -45,12 +45,11 @@
 // is Y-up by convention, as are the CMU files; positions are taken as they are (no
 // flooring or re-centring: `prepare` does that, docs/motion-representation.md#floor-and-origin).
 //
-// Resampling to 20 fps: output frame k is at time k/20 s, k = 0 .. floor(duration*20)
-// with duration = (F-1)*frame_time; its positions are the linear interpolation of the FK
-// positions of the two neighbouring source frames. A frame time within 0.1% of 1/n for an
-// integer n (CMU's 0.0083333 -> 1/120) is taken as exactly 1/n, so 120 -> 20 fps picks
-// every 6th source frame with no interpolation. (Interpolating positions rather than
-// angles shortens bones slightly between frames; at mocap rates the effect is < 1 mm.)
+// Resampling to 20 fps (dataprep/motion/resample.h): output frame k is at time k/20 s,
+// k = 0 .. floor(duration*20) with duration = (F-1)*frame_time; its positions are the
+// linear interpolation of the FK positions of the two neighbouring source frames. A
+// frame time within 0.1% of 1/n for an integer n (CMU's 0.0083333 -> 1/120) is taken as
+// exactly 1/n, so 120 -> 20 fps picks every 6th source frame with no interpolation.
 #include <map>
 #include <string>
 #include <vector>

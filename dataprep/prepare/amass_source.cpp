@@ -6,7 +6,8 @@
 //     twin mirrored; captions texts/<id>.txt and the split lists from data.root. Only rows
 //     whose id or M id a split lists are made. A missing source file is a counted skip.
 //   without: every *.npz under data.amass.dir is one clip (id = its path below the folder
-//     without ".npz", '/' -> '_'), all frames, x negated; captions from
+//     without ".npz", '/' -> '_'), all frames (strided, or interpolated to 20 fps with
+//     data.amass.resample: interpolate), x negated; captions from
 //     data.amass.captions, splits from the lists beside the files or all train.
 #include <spdlog/spdlog.h>
 
@@ -28,6 +29,7 @@
 #include "dataprep/layout/file_probe.h"
 #include "dataprep/layout/split_lists.h"
 #include "dataprep/motion/mirror.h"
+#include "dataprep/motion/resample.h"
 #include "dataprep/npy/npy.h"
 #include "dataprep/prepare/caption_mirror.h"
 #include "dataprep/prepare/prepare_source.h"
@@ -80,13 +82,20 @@ void negate_x(std::vector<double>& p) {
   for (size_t i = 0; i < p.size(); i += 3) p[i] = -p[i];
 }
 
-// Joints of one AMASS sequence, 22 body joints, upstream pose_data axes.
-std::vector<double> sequence_body_joints(const std::string& path, BodyModels& models, int64_t* frames,
-                                         int64_t* odd_rate) {
+// Joints of one AMASS sequence at 20 fps (data.amass.resample), 22 body joints, upstream
+// pose_data axes.
+std::vector<double> sequence_body_joints(const std::string& path, const AmassOptions& o, BodyModels& models,
+                                         int64_t* frames, int64_t* odd_rate) {
   thread_local AmassSequence s;  // one set of buffers a thread (amass_sequence.h)
   read_amass_sequence(path, s);
+  const BodyModel& m = models.for_sequence(s);
+  if (o.resample == "interpolate") {
+    int64_t all = 0;
+    const std::vector<double> p = amass_joints(s, m, kBodyJoints, 1, &all, 1);
+    return resample_positions(p, all, kBodyJoints, snapped_frame_rate(s.fps), 20.0, frames);
+  }
   if (std::fmod(s.fps, 20.0) != 0) ++*odd_rate;
-  return amass_joints(s, models.for_sequence(s), kBodyJoints, 1, frames);
+  return amass_joints(s, m, kBodyJoints, 1, frames);
 }
 
 // A HumanAct12 joint file (T, >= 22, 3), taken as it is.
@@ -111,7 +120,8 @@ RawClip make_clip(const std::string& id, std::vector<double> positions, const st
 void log_odd_rates(int64_t n) {
   if (n > 0)
     spdlog::warn("prepare: {} AMASS sequence(s) have a capture rate that is not a multiple of 20 fps; "
-                 "taken every int(fps/20)-th frame as HumanML3D does, they play faster than recorded", n);
+                 "taken every int(fps/20)-th frame as HumanML3D does, they play faster than recorded "
+                 "(data.amass.resample: interpolate keeps their speed)", n);
 }
 
 // ---- index.csv mode ----
@@ -178,7 +188,7 @@ PreparedSource load_by_index(const PrepareOptions& opts, PreparedSource src) {
     } else {
       int64_t frames = 0, odd = 0;
       std::vector<double> joints = from_humanact12(s) ? humanact12_body_joints(file, &frames)
-                                       : sequence_body_joints(file, models, &frames, &odd);
+                                       : sequence_body_joints(file, o, models, &frames, &odd);
       odd_rate += odd;
       for (const IndexRow* r : s.rows) {
         const FrameRange k = index_frames(*r, frames);
@@ -264,7 +274,7 @@ PreparedSource load_folder(const PrepareOptions& opts, PreparedSource src) {
   std::mutex progress_mu;
   parallel_for(int64_t(files.size()), opts.threads, [&](int64_t i) {
     int64_t frames = 0, odd = 0;
-    std::vector<double> p = sequence_body_joints(files[size_t(i)], models, &frames, &odd);
+    std::vector<double> p = sequence_body_joints(files[size_t(i)], o, models, &frames, &odd);
     odd_rate += odd;
     negate_x(p);
     clips[size_t(i)] = make_clip(ids[size_t(i)], std::move(p), files[size_t(i)]);

@@ -111,6 +111,9 @@ void check_prepare_options(const PrepareOptions& o) {
     if (!o.amass.index.empty() && o.root.empty())
       throw bad_input("data.amass.index needs the HumanML3D folder for texts/ and the split lists")
           .field("data.root");
+    if (!o.amass.index.empty() && o.amass.resample != "stride")
+      throw bad_input("index.csv's frame numbers count every int(fps/20)-th frame: resampling would "
+                      "crop other frames").field("data.amass.resample").hint("use stride with data.amass.index");
     if (!o.amass.index.empty() && !o.amass.captions.empty())
       throw bad_input("with data.amass.index the captions are HumanML3D's texts/ in data.root")
           .field("data.amass.captions");

@@ -37,6 +37,11 @@ struct AmassOptions {
   std::string female_model;
   std::string neutral_model;   // optional: neutral sequences use the female model without it
   std::string captions;        // without index: "<clip id>#<caption>" side file
+  // stride: every int(fps / 20)-th frame, as upstream (a rate that is not a multiple of
+  // 20 then plays faster); interpolate: positions at k / 20 s, linearly interpolated
+  // (the user's own captures at 50 or 59.94 fps; not with index, whose frame numbers
+  // count strided frames)
+  std::string resample = "stride";
 };
 
 struct PrepareOptions {

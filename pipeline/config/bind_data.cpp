@@ -36,6 +36,7 @@ void bind(Binder& b, PrepareOptions& o) {
     s.field("female_model", o.amass.female_model);
     s.field("neutral_model", o.amass.neutral_model);
     s.field("captions", o.amass.captions);
+    s.field("resample", o.amass.resample).one_of({"stride", "interpolate"});
   });
 }
 

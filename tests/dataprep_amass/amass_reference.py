@@ -7,9 +7,9 @@ from the formulas, not from the C++ code; the tests and bench/amass compare agai
       joints near the HumanML3D target frame), with the members a real model.npz has
   sequence MODEL_FRAME OUT.npz --frames T --fps F --gender G [--seed S] [--compressed]
       an AMASS-style sequence (poses (T, 156), trans, betas (16,), gender, mocap_framerate)
-  joints MODEL.npz SEQ.npz OUT.npy
-      (T', 52, 3) joints in upstream pose_data axes: every int(fps/20)-th frame, FK of the
-      shaped rest joints, + trans, (x, y, z) -> (x, z, y)
+  joints MODEL.npz SEQ.npz OUT.npy [--step S]
+      (T', 52, 3) joints in upstream pose_data axes: every int(fps/20)-th frame (or S-th),
+      FK of the shaped rest joints, + trans, (x, y, z) -> (x, z, y)
   humanml3d INDEX.csv AMASS_DIR HUMANACT12_DIR MALE.npz FEMALE.npz OUT_DIR
       upstream's crop step per row (lead-ins by path, [start:end), x negated, mirror with
       swap_left_right), writing OUT_DIR/<id>.npy and OUT_DIR/M<id>.npy (first 22 joints)
@@ -85,7 +85,7 @@ def load_model(model):
     return {k: m[k] for k in ('v_template', 'shapedirs', 'J_regressor', 'kintree_table')}
 
 
-def joints_of(model, seq, joints=52):
+def joints_of(model, seq, joints=52, step=0):
     m = load_model(model) if isinstance(model, str) else model
     s = np.load(seq)
     betas = s['betas'][:10]
@@ -93,8 +93,9 @@ def joints_of(model, seq, joints=52):
     rest = m['J_regressor'] @ v_shaped                       # (52, 3)
     parents = m['kintree_table'][0].astype(np.int64)
     fps = float(s['mocap_framerate'])
-    poses = s['poses'][::int(fps / 20)]
-    trans = s['trans'][::int(fps / 20)]
+    step = step or int(fps / 20)
+    poses = s['poses'][::step]
+    trans = s['trans'][::step]
     T = len(poses)
     R = rodrigues(poses[:, :3 * joints].reshape(-1, 3)).reshape(T, joints, 3, 3)
     G = np.zeros((T, joints, 3, 3))
@@ -171,6 +172,7 @@ def main():
     a.add_argument('--gender', default='male'); a.add_argument('--seed', type=int, default=1)
     a.add_argument('--compressed', action='store_true')
     a = sub.add_parser('joints'); a.add_argument('model'); a.add_argument('seq'); a.add_argument('out')
+    a.add_argument('--step', type=int, default=0)
     a = sub.add_parser('humanml3d')
     for n in ('index', 'amass_dir', 'act_dir', 'male', 'female', 'out_dir'):
         a.add_argument(n)
@@ -182,7 +184,7 @@ def main():
     elif o.cmd == 'sequence':
         make_sequence(o.out, o.frames, o.fps, o.gender, o.seed, o.compressed)
     elif o.cmd == 'joints':
-        np.save(o.out, joints_of(o.model, o.seq))
+        np.save(o.out, joints_of(o.model, o.seq, step=o.step))
     elif o.cmd == 'humanml3d':
         humanml3d(o.index, o.amass_dir, o.act_dir, o.male, o.female, o.out_dir)
     else:

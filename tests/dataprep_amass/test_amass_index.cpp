@@ -176,6 +176,9 @@ TEST(AmassIndex, ConfigMistakesNameTheKey) {
   o.amass.captions = s.dir / "c.txt";
   EXPECT_NE(error_of([&] { check_prepare_options(o); }).find("data.amass.captions"), std::string::npos);
   o = s.opts;
+  o.amass.resample = "interpolate";
+  EXPECT_NE(error_of([&] { check_prepare_options(o); }).find("data.amass.resample"), std::string::npos);
+  o = s.opts;
   o.amass.humanact12 = "";
   EXPECT_NE(error_of([&] { load_amass_source(o); }).find("data.amass.humanact12"), std::string::npos);
   o = s.opts;
