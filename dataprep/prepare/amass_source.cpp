@@ -103,6 +103,9 @@ std::vector<double> humanact12_body_joints(const std::string& path, int64_t* fra
   NpyArray a = read_npy_real(path, "HumanAct12 joint positions (metres)");
   if (a.shape.size() != 3 || a.shape[1] < kBodyJoints || a.shape[2] != 3)
     throw bad_input("shape is not (T, J >= 22, 3)").file(path).field("shape");
+  for (size_t i = 0; i < a.data.size(); ++i)
+    if (!std::isfinite(a.data[i]))
+      throw bad_input("NaN/Inf at frame " + std::to_string(int64_t(i) / (a.shape[1] * 3))).file(path).field("data");
   *frames = a.shape[0];
   return body_joints(a.data, a.shape[0], a.shape[1]);
 }

@@ -184,6 +184,12 @@ TEST(AmassIndex, ConfigMistakesNameTheKey) {
   o = s.opts;
   o.amass.female_model = "";  // female and neutral sequences need it
   EXPECT_NE(error_of([&] { load_amass_source(o); }).find("data.amass.female_model"), std::string::npos);
+  // A HumanAct12 joint file with a NaN is refused naming it and the frame.
+  const auto nan = test::run_python("import numpy as np\nnp.save('" + s.opts.amass.humanact12 +
+                                    "/P11G01R02F1812T1847A0402.npy', np.full((57, 24, 3), np.nan))\n");
+  ASSERT_EQ(nan.exit_code, 0) << nan.output;
+  EXPECT_NE(error_of([&] { load_amass_source(s.opts); }).find("P11G01R02F1812T1847A0402.npy: data: NaN/Inf at frame 0"),
+            std::string::npos);
 }
 
 TEST(AmassIndex, RowRules) {
