@@ -56,6 +56,19 @@ std::vector<torch::Tensor> lora_tensors(LlamaModel& m) {
   return out;
 }
 
+// Gives `a` and `b` the same LoRA (seed `lora_seed`) and expects one training step of
+// each on a small batch to agree to float rounding.
+void expect_close_steps(LlamaModel& a, LlamaModel& b, int lora_seed, double loss_tol) {
+  for (LlamaModel* m : {&a, &b}) {
+    m->add_lora(lora_with_dropout());
+    randomize_lora_b(*m, lora_seed);
+  }
+  auto [tokens, lengths] = pad_batch(token_rows({9, 6}, a.config().vocab_size, lora_seed));
+  const Step sa = train_step(a, lora_tensors(a), tokens, lengths), sb = train_step(b, lora_tensors(b), tokens, lengths);
+  EXPECT_NEAR(sa.loss, sb.loss, loss_tol);
+  for (size_t i = 0; i < sa.grads.size(); ++i) EXPECT_TRUE(torch::allclose(sa.grads[i], sb.grads[i], 1e-4, 1e-6)) << i;
+}
+
 TEST(ActivationCheckpointing, SameLossGradientsAndRandomStream) {
   const LlamaConfig c = tiny_config(true, false);
   LlamaModel m(c, random_llama_weights(c, 5), torch::kFloat32, "test");
@@ -97,14 +110,7 @@ TEST(FrozenWeights, Bf16WeightsGiveTheGradientsOfTheirFloat32Copy) {
     widened[name] = t.to(torch::kFloat32);
   }
   LlamaModel a(c, bf16, torch::kFloat32, "bf16"), b(c, widened, torch::kFloat32, "f32");
-  for (LlamaModel* m : {&a, &b}) {
-    m->add_lora(lora_with_dropout());
-    randomize_lora_b(*m, 4);
-  }
-  auto [tokens, lengths] = pad_batch(token_rows({8, 5}, c.vocab_size, 5));
-  const Step sa = train_step(a, lora_tensors(a), tokens, lengths), sb = train_step(b, lora_tensors(b), tokens, lengths);
-  EXPECT_NEAR(sa.loss, sb.loss, 1e-6);
-  for (size_t i = 0; i < sa.grads.size(); ++i) EXPECT_TRUE(torch::allclose(sa.grads[i], sb.grads[i], 1e-4, 1e-6)) << i;
+  expect_close_steps(a, b, 4, 1e-6);
 }
 
 TEST(Int8Weights, QuantizationBoundAndCodes) {
@@ -132,14 +138,8 @@ TEST(Int8Weights, ModelEqualsAFloatModelOfTheDequantizedWeights) {
     }
   LlamaModel q(c, w, torch::kFloat32, "int8"), f(c, dequantized, torch::kFloat32, "f32");
   q.quantize_projections_int8();
-  for (LlamaModel* m : {&q, &f}) {
-    m->add_lora(lora_with_dropout());
-    randomize_lora_b(*m, 5);
-  }
+  expect_close_steps(q, f, 5, 1e-5);
   auto [tokens, lengths] = pad_batch(token_rows({9, 6}, c.vocab_size, 6));
-  const Step sq = train_step(q, lora_tensors(q), tokens, lengths), sf = train_step(f, lora_tensors(f), tokens, lengths);
-  EXPECT_NEAR(sq.loss, sf.loss, 1e-5);
-  for (size_t i = 0; i < sq.grads.size(); ++i) EXPECT_TRUE(torch::allclose(sq.grads[i], sf.grads[i], 1e-4, 1e-6)) << i;
   // Merging keeps the branch (no float copy) and leaves the output as it was.
   torch::NoGradGuard no_grad;
   q.eval();
