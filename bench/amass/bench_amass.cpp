@@ -39,8 +39,7 @@ double cpp_seconds(const std::vector<std::string>& seqs, const mg::BodyModel& m,
     mg::parallel_for(int64_t(seqs.size()), threads, [&](int64_t i) {
       thread_local mg::AmassSequence s;  // as prepare reads: one set of buffers a thread
       mg::read_amass_sequence(seqs[size_t(i)], s);
-      const std::vector<double> j = mg::amass_joints(s, m, joints, 1, &out[size_t(i)]);
-      if (j.empty()) std::abort();
+      mg::amass_joints(s, m, joints, 1, &out[size_t(i)]);
     });
     best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
     *frames = 0;

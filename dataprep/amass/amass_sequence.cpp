@@ -83,11 +83,11 @@ std::vector<double> amass_joints(const AmassSequence& s, const BodyModel& m, int
   std::vector<double> out(size_t(T * J * 3));
   constexpr int64_t kChunk = 64;  // frames a task: enough work to amortise the hand-out
   parallel_for((T + kChunk - 1) / kChunk, threads, [&](int64_t chunk) {
-    std::vector<double> posed(size_t(J) * 3);
+    std::vector<double> posed(size_t(J) * 3), global(size_t(J) * 9);
     for (int64_t t = chunk * kChunk; t < std::min(T, (chunk + 1) * kChunk); ++t) {
       const int64_t f = t * step;
       posed_joint_positions(m.parents.data(), int(J), rest.data(), &s.poses[size_t(f * kSmplhPoseValues)],
-                            posed.data());
+                            posed.data(), global.data());
       const double* tr = &s.trans[size_t(f * 3)];
       double* o = &out[size_t(t * J * 3)];
       for (int64_t j = 0; j < J; ++j) {  // + trans, then (x, y, z) -> (x, z, y)

@@ -2,7 +2,6 @@
 #include "dataprep/amass/kinematics.h"
 
 #include <cmath>
-#include <vector>
 
 namespace mg {
 
@@ -20,11 +19,8 @@ void rodrigues(const double v[3], double R[9]) {
 }
 
 void posed_joint_positions(const int* parents, int joints, const double* rest,
-                           const double* axis_angles, double* out) {
-  // Global rotations of the joints so far; a leaf's is computed too (it costs less than
-  // knowing which joints are leaves).
-  thread_local std::vector<double> global;
-  global.resize(size_t(joints) * 9);
+                           const double* axis_angles, double* out, double* global) {
+  // A leaf's global rotation is computed too: it costs less than knowing the leaves.
   for (int j = 0; j < joints; ++j) {
     double local[9];
     rodrigues(axis_angles + 3 * j, local);

@@ -13,7 +13,8 @@ void rodrigues(const double v[3], double R[9]);
 
 // One frame: `joints` joints, parents[0] = -1, `rest` (J, 3) rest positions,
 // `axis_angles` (J, 3), `out` (J, 3) posed positions (no global translation).
+// `global` (J, 9) is the caller's scratch for the joints' global rotations.
 void posed_joint_positions(const int* parents, int joints, const double* rest,
-                           const double* axis_angles, double* out);
+                           const double* axis_angles, double* out, double* global);
 
 }  // namespace mg
