@@ -40,7 +40,7 @@ struct TokenizerTrainOptions {
   int vocab_size = 512;
   bool split_digits = true;    // LLaMA-style: one token per digit
   bool byte_fallback = true;
-  std::vector<std::string> whole_pieces;  // always one piece each (user-defined symbols)
+  std::vector<std::string> whole_pieces;  // always one piece each (user-defined symbols); may hold ','
 };
 // Trains a SentencePiece BPE model on `sentences` and writes `<model_prefix>.model`
 // atomically. Ids: 0 <unk>, 1 <s>, 2 </s> (LLaMA's convention).

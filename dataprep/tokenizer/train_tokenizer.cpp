@@ -7,16 +7,35 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "dataprep/tokenizer/model_proto.h"
 #include "dataprep/tokenizer/spm_library.h"
 #include "dataprep/tokenizer/tokenizer.h"
 
 namespace mg {
 namespace {
 
+// SentencePiece reads its user-defined symbols as one comma-separated flag, so a whole
+// piece holding a comma (",40") is trained with this private-use character in the
+// comma's place, in the symbols and in every sentence, and the model's pieces are then
+// renamed back: the same model as if commas could be passed.
+const std::string kCommaStandIn = "\xee\x80\x80";  // U+E000
+
+bool any_comma(const std::vector<std::string>& pieces) {
+  for (const auto& p : pieces)
+    if (p.find(',') != std::string::npos) return true;
+  return false;
+}
+
+std::string with_stand_in(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == ',' ? kCommaStandIn : std::string(1, c);
+  return out;
+}
+
 std::unordered_map<std::string, std::string> trainer_args(const TokenizerTrainOptions& o) {
   auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
   std::string symbols;
-  for (const auto& p : o.whole_pieces) symbols += (symbols.empty() ? "" : ",") + p;
+  for (const auto& p : o.whole_pieces) symbols += (symbols.empty() ? "" : ",") + with_stand_in(p);
   std::unordered_map<std::string, std::string> args = {
       {"model_type", "bpe"},
       {"vocab_size", std::to_string(o.vocab_size)},
@@ -53,7 +72,18 @@ void train_tokenizer(const std::vector<std::string>& sentences, const std::strin
   for (const auto& [k, v] : trainer_args(options)) args.push_back(k + "=" + v);
   std::vector<const char*> argv, sents;
   for (const auto& a : args) argv.push_back(a.c_str());
-  for (const auto& t : sentences) sents.push_back(t.c_str());
+  const bool stand_in = any_comma(options.whole_pieces);
+  std::vector<std::string> substituted;
+  if (stand_in) {
+    substituted.reserve(sentences.size());
+    for (const auto& t : sentences) {
+      if (t.find(kCommaStandIn) != std::string::npos)
+        throw bad_input("a sentence holds U+E000, which stands in for ',' while whole pieces with commas are trained")
+            .file(path);
+      substituted.push_back(with_stand_in(t));
+    }
+  }
+  for (const auto& t : stand_in ? substituted : sentences) sents.push_back(t.c_str());
   char* model = nullptr;
   size_t model_len = 0;
   char err[1024] = {0};
@@ -63,8 +93,9 @@ void train_tokenizer(const std::vector<std::string>& sentences, const std::strin
         .file(path)
         .hint("a BPE model with byte fallback needs vocab_size above 259 + the distinct "
               "characters of the corpus");
-  const std::string proto(model, model_len);
+  std::string proto(model, model_len);
   spm_api().free_buffer(model);
+  if (stand_in) proto = replace_in_model_proto(proto, kCommaStandIn, ",");
   write_file_atomically(path, proto);
 }
 

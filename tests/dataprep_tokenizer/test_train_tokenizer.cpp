@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "dataprep/tokenizer/model_proto.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"
 
@@ -76,6 +77,55 @@ TEST(TrainTokenizer, VocabTooSmallForByteFallbackIsBadInput) {
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "small.model"));
   EXPECT_FALSE(std::filesystem::exists(dir / "small.vocab"));
+}
+
+// Whole pieces with a comma (the demo's ",c" code pieces) are trained through a stand-in
+// character, yet the model holds them with the comma, as SentencePiece itself reads it.
+TEST(TrainTokenizer, WholePiecesMayHoldCommas) {
+  test::TempDir dir;
+  TokenizerTrainOptions o;
+  for (int c = 0; c < 512; ++c) {
+    o.whole_pieces.push_back(std::to_string(c));
+    o.whole_pieces.push_back("," + std::to_string(c));
+  }
+  o.vocab_size = 1400;
+  std::vector<std::string> sentences = corpus();
+  sentences.push_back("a person walks, then turns, and stops.");
+  train_tokenizer(sentences, dir / "codes", o);
+  Tokenizer t(dir / "codes.model");
+  std::vector<std::string> pieces;
+  for (int id : t.encode("12,40,301,7")) pieces.push_back(t.piece(id));
+  if (!pieces.empty() && pieces.front() == "\xe2\x96\x81") pieces.erase(pieces.begin());  // the dummy prefix
+  EXPECT_EQ(pieces, (std::vector<std::string>{"12", ",40", ",301", ",7"}));
+  // A comma outside a code list is an ordinary piece again, and every text round-trips.
+  const std::string caption = "a person walks, then turns, and stops.";
+  EXPECT_EQ(t.decode(t.encode(caption)), caption);
+  for (int id : t.encode(caption)) EXPECT_EQ(t.piece(id).find("\xee\x80\x80"), std::string::npos);
+  EXPECT_EQ(t.decode(t.encode("<Motion Token>5,511</Motion Token>")), "<Motion Token>5,511</Motion Token>");
+  bool comma_piece = false;
+  for (int id = 0; id < t.vocab_size(); ++id) comma_piece = comma_piece || t.piece(id) == ",";
+  EXPECT_TRUE(comma_piece);
+  // The stand-in itself in the corpus would be ambiguous: refused, nothing written.
+  sentences.push_back("odd \xee\x80\x80 text");
+  EXPECT_THROW(train_tokenizer(sentences, dir / "odd", o), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "odd.model"));
+}
+
+// The ModelProto edit reads the wire format strictly: a cut model is an error, not a
+// silently shorter one; an edit that changes nothing gives the same bytes.
+TEST(TrainTokenizer, ModelProtoEditIsExactAndStrict) {
+  test::TempDir dir;
+  train_tokenizer(corpus(), dir / "m", TokenizerTrainOptions{});
+  const std::string proto = read_file(dir / "m.model");
+  EXPECT_EQ(replace_in_model_proto(proto, "\xee\x80\x80", ","), proto);
+  const std::string renamed = replace_in_model_proto(proto, "walks", "strides");
+  write_file_atomically(dir / "r.model", renamed);
+  Tokenizer t(dir / "r.model");
+  bool found = false;
+  for (int id = 0; id < t.vocab_size(); ++id) found = found || t.piece(id).find("strides") != std::string::npos;
+  EXPECT_TRUE(found);
+  // Every top-level field is a message, so one byte less always cuts the last one short.
+  EXPECT_THROW(replace_in_model_proto(proto.substr(0, proto.size() - 1), "a", "b"), Error);
 }
 
 }  // namespace
