@@ -18,6 +18,7 @@ void bind(Binder& b, BaseLmOptions& o) {
   b.field("pretrain_lr", o.pretrain_lr).greater_than(0.0);
   b.field("pretrain_warmup", o.pretrain_warmup).min(int64_t(0));
   b.field("pretrain_max_len", o.pretrain_max_len).min(8);
+  b.field("pretrain_copy_share", o.pretrain_copy_share).min(0.0).max(1.0);
   b.field("motions", o.motions);
   b.field("codes", o.codes);
 }

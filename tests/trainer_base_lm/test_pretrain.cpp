@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <set>
 
 #include "checkpoints/safetensors/safetensors.h"
 #include "core/atomic_file.h"
 #include "core/json.h"
+#include "core/strings.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"
 #include "tests/trainer_llama/llama_test_util.h"
@@ -129,6 +131,62 @@ TEST(PretrainCorpus, OnlyTrainTextNeverTheTask) {
     kinds.insert(codes ? (d.find('\n') != std::string::npos ? "repeat" : "codes") : "captions");
   }
   EXPECT_EQ(kinds, (std::set<std::string>{"captions", "codes", "repeat"}));
+}
+
+// copy documents (copy_share): 3 to 12 codes of the codebook, a line break, the same
+// codes; the other kinds keep their stream, so copy_share 0 is the corpus without them.
+TEST(PretrainCorpus, CopyDocumentsRepeatRandomCodesInTheirShare) {
+  MotionsFile m;
+  CodesFile c;
+  tiny_dataset(&m, &c);
+  c.codebook_size = 512;
+  const PretrainCorpus plain(m, c, "x", 7), all(m, c, "x", 7, 1.0), half(m, c, "x", 7, 0.5);
+  std::set<std::string> train_lists;
+  for (int64_t i = 0; i < 4; ++i) {
+    std::string list;
+    for (int k = 0; k < 5; ++k) list += (k ? "," : "") + std::to_string(10 * i + k);
+    train_lists.insert(list);
+  }
+  int copies = 0, codes_seen_above_60 = 0;
+  for (int64_t i = 0; i < 400; ++i) {
+    const std::string d = all.document(i);
+    const size_t nl = d.find('\n');
+    ASSERT_NE(nl, std::string::npos) << d;
+    const std::string first = d.substr(0, nl);
+    EXPECT_EQ(d.substr(nl + 1), first);
+    EXPECT_EQ(first.find_first_not_of("0123456789,"), std::string::npos) << d;
+    const size_t n = size_t(std::count(first.begin(), first.end(), ',')) + 1;
+    EXPECT_GE(n, 3u);
+    EXPECT_LE(n, 12u);
+    for (const std::string& code : split(first, ',')) {
+      EXPECT_LT(std::stoi(code), 512);
+      codes_seen_above_60 += std::stoi(code) >= 60;  // beyond every train code: not a train list
+    }
+    const std::string h = half.document(i);
+    const bool copy = h.find('\n') != std::string::npos && !train_lists.count(h.substr(0, h.find('\n')));
+    copies += copy;
+    if (!copy) EXPECT_EQ(h, plain.document(i)) << "the other kinds keep their documents";
+  }
+  EXPECT_GT(codes_seen_above_60, 1000);
+  EXPECT_GT(copies, 160);  // about half of 400
+  EXPECT_LT(copies, 240);
+}
+
+// The base starts from LLaMA's training init: matrices N(0, 0.02^2), norms exactly 1.
+TEST(PretrainBase, StartsFromLlamaTrainingInit) {
+  LlamaConfig cfg = test::tiny_config(/*gqa=*/true, false);
+  const auto w = llama_training_init(cfg, 11);
+  EXPECT_EQ(w.size(), random_llama_weights(cfg, 11).size());
+  for (const auto& [name, t] : w) {
+    if (t.dim() == 1) {
+      EXPECT_TRUE(torch::equal(t, torch::ones_like(t))) << name;
+    } else {
+      EXPECT_NEAR(t.std().item<double>(), 0.02, 0.002) << name;
+      EXPECT_NEAR(t.mean().item<double>(), 0.0, 0.002) << name;
+    }
+  }
+  EXPECT_TRUE(torch::equal(w.at("model.embed_tokens.weight"), llama_training_init(cfg, 11).at("model.embed_tokens.weight")));
+  EXPECT_FALSE(torch::equal(w.at("model.embed_tokens.weight"), llama_training_init(cfg, 12).at("model.embed_tokens.weight")));
 }
 
 TEST(PretrainBase, TheLossFalls) {

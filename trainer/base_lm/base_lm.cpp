@@ -36,8 +36,9 @@ BaseLmReport create_base_lm(const std::string& dir, const BaseLmInputs& inputs, 
   make_dirs(dir);
   BaseLmReport r;
   if (o.pretrain_steps > 0) {
-    const PretrainCorpus corpus(read_motions_index(inputs.motions), read_codes(inputs.codes), inputs.codes, seed);
-    LlamaModel model(c, random_llama_weights(c, seed), torch::kFloat32, "random base");
+    const PretrainCorpus corpus(read_motions_index(inputs.motions), read_codes(inputs.codes), inputs.codes, seed,
+                                o.pretrain_copy_share);
+    LlamaModel model(c, llama_training_init(c, seed), torch::kFloat32, "initialised base");
     const PretrainReport p = pretrain_base(model, corpus, tok, o);
     r.copy_accuracy = copy_accuracy(model, corpus, tok, 32);
     spdlog::info("base-lm: pretrained {} steps in {:.0f} s, loss {:.3f} -> {:.3f}; copies {:.1f}% of held-out "

@@ -3,9 +3,9 @@
 // (the demo). No weights ship with the project and none are downloaded, so the demo
 // builds a LLaMA in the Hugging Face layout around the tokenizer `instruct` trained and,
 // with pretrain_steps, pretrains it as a plain language model on text the dataset
-// offers (captions, code lists, repeated lists) — never the instructions or a caption
-// paired with its codes: LoRA fine-tuning alone learns the task, as in the paper
-// (docs/method.md#the-demos-base-model). With real weights leave create off.
+// offers (captions, code lists, repeated lists; copies of random codes) — never the
+// instructions or a caption paired with its codes: LoRA fine-tuning alone learns the
+// task, as in the paper (docs/method.md#the-demos-base-model). With real weights leave create off.
 #include <cstdint>
 #include <string>
 
@@ -29,6 +29,7 @@ struct BaseLmOptions {
   double pretrain_lr = 2e-3;    // AdamW, warm-up then cosine to a tenth
   int64_t pretrain_warmup = 50;
   int pretrain_max_len = 256;   // tokens per document (longer ones are cut)
+  double pretrain_copy_share = 0;  // share of random-code copy documents (PretrainCorpus)
   std::string motions;          // captions: empty = data.output
   std::string codes;            // code lists: empty = tokenize.output
 };

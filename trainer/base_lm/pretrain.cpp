@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
 
 #include "core/progress.h"
 #include "trainer/finetune/micro_batch.h"
@@ -28,8 +30,10 @@ double copy_accuracy(LlamaModel& model, const PretrainCorpus& corpus, const Toke
     const torch::Tensor predicted = model.forward(input).argmax(-1).squeeze(0).cpu();
     const int64_t* p = predicted.data_ptr<int64_t>();
     for (size_t i = std::max<size_t>(first, 1); i < ids.size(); ++i) {
-      const std::string piece = tokenizer.piece(int(ids[i]));
-      if (piece.find_first_not_of("0123456789") != std::string::npos) continue;  // commas
+      // Codes only ("40", or ",40" with code-and-comma pieces), not the separators.
+      std::string piece = tokenizer.piece(int(ids[i]));
+      if (!piece.empty() && piece[0] == ',') piece.erase(0, 1);
+      if (piece.empty() || piece.find_first_not_of("0123456789") != std::string::npos) continue;
       right += p[i - 1] == ids[i];
       ++total;
     }
@@ -63,10 +67,14 @@ PretrainReport pretrain_base(LlamaModel& model, const PretrainCorpus& corpus, co
     }
     int64_t loss_tokens = 0;
     for (int64_t i = 0; i < docs.examples(); ++i) loss_tokens += docs.length(i) - 1;
+    // Micro-batches of documents of similar length pad little; the step's loss is the
+    // same sum over its tokens whatever the grouping.
+    std::vector<int64_t> order(size_t(o.pretrain_batch));
+    std::iota(order.begin(), order.end(), int64_t(0));
+    std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return docs.length(a) < docs.length(b); });
     double loss_sum = 0;
     for (int b = 0; b < o.pretrain_batch; b += o.pretrain_micro_batch) {
-      std::vector<int64_t> idx;
-      for (int i = b; i < std::min(o.pretrain_batch, b + o.pretrain_micro_batch); ++i) idx.push_back(i);
+      const std::vector<int64_t> idx(order.begin() + b, order.begin() + std::min(o.pretrain_batch, b + o.pretrain_micro_batch));
       const MicroBatch mb = make_micro_batch(docs, idx, o.pretrain_max_len, LossOn::All, model.device());
       torch::Tensor loss = summed_token_loss(model, mb);
       (loss / double(loss_tokens)).backward();
@@ -85,6 +93,10 @@ PretrainReport pretrain_base(LlamaModel& model, const PretrainCorpus& corpus, co
     r.last_loss = loss;
     progress.advance(1);
     progress.set_status(fmt::format("loss {:.4f}", loss));
+    // Copying forms abruptly (a phase change), so it is logged along the way.
+    if ((step + 1) % std::max<int64_t>(1, o.pretrain_steps / 10) == 0)
+      spdlog::info("base-lm pretrain: step {}, copies {:.1f}% of held-out random codes", step + 1,
+                   100 * copy_accuracy(model, corpus, tokenizer, 16));
   }
   progress.finish();
   model.set_base_trainable(false);

@@ -8,10 +8,12 @@ namespace mg {
 namespace {
 constexpr uint64_t kDocumentStream = 41;
 constexpr uint64_t kHeldOutCopyStream = 42;
+constexpr uint64_t kCopyStream = 43;
 }
 
-PretrainCorpus::PretrainCorpus(const MotionsFile& m, const CodesFile& c, const std::string& source, uint64_t seed)
-    : codebook_size_(c.codebook_size), seed_(seed) {
+PretrainCorpus::PretrainCorpus(const MotionsFile& m, const CodesFile& c, const std::string& source, uint64_t seed,
+                               double copy_share)
+    : codebook_size_(c.codebook_size), seed_(seed), copy_share_(copy_share) {
   std::vector<char> train(size_t(m.clips()), 0);
   for (int32_t i : m.splits.at("train")) train[size_t(i)] = 1;
   for (size_t k = 0; k < m.caption_text.size(); ++k)
@@ -30,6 +32,12 @@ PretrainCorpus::PretrainCorpus(const MotionsFile& m, const CodesFile& c, const s
 }
 
 std::string PretrainCorpus::document(int64_t index) const {
+  // Copies come from a stream of their own: the documents they do not replace are the
+  // ones of the corpus without copies.
+  if (copy_share_ > 0) {
+    SplitMix64 copy(seed_, {kCopyStream, uint64_t(index)});
+    if (copy.uniform(0, 1) < copy_share_) return random_copy(copy, 3, 12);
+  }
   SplitMix64 rng(seed_, {kDocumentStream, uint64_t(index)});
   switch (rng.below(3)) {
     case 0: {
@@ -50,12 +58,16 @@ std::string PretrainCorpus::document(int64_t index) const {
 // Uniformly random codes can only be predicted the second time by copying them, by
 // content: what a key condition asks of the base, and what predictable motion lists do
 // not test.
-std::string PretrainCorpus::held_out_copy(int64_t index) const {
-  SplitMix64 rng(seed_, {kHeldOutCopyStream, uint64_t(index)});
+std::string PretrainCorpus::random_copy(SplitMix64& rng, int64_t min_codes, int64_t max_codes) const {
   std::string list;
-  for (int64_t n = rng.between(3, 48); n > 0; --n)
+  for (int64_t n = rng.between(min_codes, max_codes); n > 0; --n)
     list += (list.empty() ? "" : ",") + std::to_string(rng.below(uint64_t(codebook_size_)));
   return list + "\n" + list;
+}
+
+std::string PretrainCorpus::held_out_copy(int64_t index) const {
+  SplitMix64 rng(seed_, {kHeldOutCopyStream, uint64_t(index)});
+  return random_copy(rng, 3, 12);
 }
 
 std::vector<int32_t> PretrainCorpus::tokens(const Tokenizer& tokenizer, int64_t index, int max_len) const {

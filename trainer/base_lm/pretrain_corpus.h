@@ -1,16 +1,21 @@
 #pragma once
-// The demo base's pretraining text, from the train split only: documents of three kinds,
+// The demo base's pretraining text, from the train split only: documents of four kinds,
 // each a pure function of (seed, document index):
 //   captions  3 to 6 captions of random train motions, one after the other
 //   codes     the code list of a random train sequence, "12,40,301,..."
 //   repeat    a code list, a line break, and the same list again (text that repeats
 //             itself, which is where language models learn to copy from the context)
+//   copy      3 to 12 uniformly random codes, a line break, the same codes again: only
+//             copying by content predicts the second half, which is what a key
+//             condition asks (docs/method.md#the-demos-base-model); a `copy_share` of
+//             the documents, the other kinds sharing the rest equally
 // Never a caption beside its codes, never the instruction template: what links text to
 // motion is left for LoRA fine-tuning to learn.
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "core/random.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "dataprep/tokenizer/tokenizer.h"
@@ -20,7 +25,8 @@ namespace mg {
 class PretrainCorpus {
  public:
   // mg::Error (BadInput) naming the file when the train split has no caption or code list.
-  PretrainCorpus(const MotionsFile& motions, const CodesFile& codes, const std::string& source, uint64_t seed);
+  PretrainCorpus(const MotionsFile& motions, const CodesFile& codes, const std::string& source, uint64_t seed,
+                 double copy_share = 0);
   // Document `index` as text.
   std::string document(int64_t index) const;
   // Uniformly random codes, a line break, and the same codes again, from a stream of its
@@ -30,9 +36,11 @@ class PretrainCorpus {
   std::vector<int32_t> tokens(const Tokenizer& tokenizer, int64_t index, int max_len) const;
 
  private:
+  std::string random_copy(SplitMix64& rng, int64_t min_codes, int64_t max_codes) const;
   std::vector<std::string> captions_, code_lists_;
   int64_t codebook_size_;
   uint64_t seed_;
+  double copy_share_;
 };
 
 }  // namespace mg

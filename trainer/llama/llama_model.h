@@ -199,6 +199,13 @@ void write_random_llama(const std::string& dir, const LlamaConfig& c, uint64_t s
 // The weights write_random_llama(c, seed, F32) writes, in memory (HF names, float32).
 std::map<std::string, torch::Tensor> random_llama_weights(const LlamaConfig& c, uint64_t seed);
 
+// LLaMA's initialisation for training from scratch (Hugging Face's `initializer_range`):
+// every matrix N(0, range^2), every norm 1. Small weights matter: pretrained from them
+// the demo's base learns to copy from its context within its budget, from N(0, 1/in)
+// it does not (docs/method.md#the-demos-base-model). Deterministic in `seed`.
+std::map<std::string, torch::Tensor> llama_training_init(const LlamaConfig& c, uint64_t seed,
+                                                         double initializer_range = 0.02);
+
 // Torch <-> safetensors dtype codes (F32, BF16, F16, F64, I64, I32); mg::Error otherwise.
 torch::ScalarType torch_dtype_of(DType t);
 DType safetensors_dtype_of(torch::ScalarType t);

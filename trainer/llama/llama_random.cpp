@@ -39,10 +39,14 @@ std::vector<PlannedTensor> plan_tensors(const LlamaConfig& c) {
   return out;
 }
 
-torch::Tensor draw(const PlannedTensor& p, uint64_t seed, size_t index, torch::ScalarType type) {
+// initializer_range 0: the test init above; > 0: LLaMA's training init (below).
+torch::Tensor draw(const PlannedTensor& p, uint64_t seed, size_t index, torch::ScalarType type,
+                   double initializer_range = 0) {
   at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(seed * 1000003ULL + index);
   torch::Tensor t = torch::empty(p.shape, torch::kFloat32);
-  if (p.norm) t.normal_(1.0, 0.1, gen);
+  if (p.norm && initializer_range > 0) t.fill_(1.0);
+  else if (p.norm) t.normal_(1.0, 0.1, gen);
+  else if (initializer_range > 0) t.normal_(0.0, initializer_range, gen);
   else t.normal_(0.0, 1.0 / std::sqrt(double(p.shape.back())), gen);
   return t.to(type).contiguous();
 }
@@ -69,6 +73,16 @@ std::map<std::string, torch::Tensor> random_llama_weights(const LlamaConfig& c, 
   const std::vector<PlannedTensor> plan = plan_tensors(c);
   std::map<std::string, torch::Tensor> out;
   for (size_t i = 0; i < plan.size(); ++i) out[plan[i].name] = draw(plan[i], seed, i, torch::kFloat32);
+  return out;
+}
+
+std::map<std::string, torch::Tensor> llama_training_init(const LlamaConfig& c, uint64_t seed, double initializer_range) {
+  validate_llama_config(c, "llama_training_init");
+  if (!(initializer_range > 0)) throw internal_error("llama_training_init: initializer_range must be positive");
+  const std::vector<PlannedTensor> plan = plan_tensors(c);
+  std::map<std::string, torch::Tensor> out;
+  for (size_t i = 0; i < plan.size(); ++i)
+    out[plan[i].name] = draw(plan[i], seed, i, torch::kFloat32, initializer_range);
   return out;
 }
 
