@@ -59,16 +59,19 @@ instruct:
   tasks: [t2m, init, last, key]
   reversed_tasks: [last]     # last answers run from the last code back: the small model then
                              # copies the condition first, as for init (docs/method.md#answer-layouts)
+  key_answer: keys_first     # key answers list the keys first: placing them is then copying the
+                             # prompt's list, which the pretrained base does (docs/method.md#answer-layouts)
   captions: one_per_task
 
 base_lm:
   create: true               # no weights ship: a small LLaMA in the HF layout,
   hidden_size: 128           # pretrained here on the train captions and code lists
   intermediate_size: 352
-  layers: 4
+  layers: 2                  # copies by content within the budget and places keys best (docs/method.md#the-demos-base-model)
   heads: 4
   kv_heads: 2
-  pretrain_steps: 300
+  pretrain_steps: 3000       # copying forms around step 1000-1500 (logged as it trains)
+  pretrain_copy_share: 0.5   # half the documents are copies of random codes
 
 model:
   dir: base_lm
