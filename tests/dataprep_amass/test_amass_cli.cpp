@@ -24,11 +24,13 @@ bool make_captures(Captures& c, bool mirror) {
   if (!test::make_body_model(c.dir / "male.npz", 1) || !test::make_body_model(c.dir / "female.npz", 2)) return false;
   fs::create_directories(caps + "/studio_a");
   int seed = 20;
-  for (const char* name : {"studio_a/walk_01", "studio_a/wave_02", "jump_03"})
-    if (!test::amass_reference("sequence " + caps + "/" + name + ".npz --frames 700 --fps 120 --gender " +
-                               (seed % 2 ? "female" : "male") + " --seed " + std::to_string(seed++) +
-                               (seed % 2 ? " --compressed" : "")))
+  for (const char* name : {"studio_a/walk_01", "studio_a/wave_02", "jump_03"}) {
+    const std::string gender = seed % 2 ? "female" : "male", compressed = (seed + 1) % 2 ? " --compressed" : "";
+    if (!test::amass_reference("sequence " + caps + "/" + name + ".npz --frames 700 --fps 120 --gender " + gender +
+                               " --seed " + std::to_string(seed) + compressed))
       return false;
+    ++seed;
+  }
   std::ofstream(c.dir / "captions.txt") << "studio_a_walk_01#a person walks to the left\n"
                                            "studio_a_wave_02#someone waves\njump_03#a person jumps\n";
   c.config = c.dir / "config.yaml";

@@ -186,7 +186,9 @@ void check_round_trip(const InstructData& d, const InstructionsFile& f, const To
         EXPECT_GE(cond.size(), std::min<size_t>(3, source.size()));
         EXPECT_LE(cond.size(), 5u);
         EXPECT_TRUE(is_subsequence(cond, source));
-        if (split) EXPECT_EQ(listed_keys, cond) << name << " example " << i;
+        if (split) {
+          EXPECT_EQ(listed_keys, cond) << name << " example " << i;
+        }
       }
       ++checked;
     }

@@ -44,9 +44,10 @@ TEST(GenerateRanks, TwoRanksMakeTheSamplesOfOne) {
     const Json sa = Json::parse(read_file(a.at("dir").as_string() + "/sample.json"));
     const Json sb = Json::parse(read_file(b.at("dir").as_string() + "/sample.json"));
     EXPECT_EQ(sb.at("answer").as_string(), sa.at("answer").as_string()) << name;
-    if (a.at("codes").as_int() > 0)
+    if (a.at("codes").as_int() > 0) {
       EXPECT_EQ(read_file(b.at("dir").as_string() + "/codes.npy"), read_file(a.at("dir").as_string() + "/codes.npy"))
           << name;
+    }
   }
 
   // report.html is made from the written samples: the same page whichever rank wrote them,
