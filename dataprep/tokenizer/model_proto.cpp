@@ -78,6 +78,7 @@ std::string map_fields(const std::string& message, Edit edit) {
 }  // namespace
 
 std::string replace_in_model_proto(const std::string& proto, const std::string& from, const std::string& to) {
+  if (from.empty()) throw internal_error("replace_in_model_proto: nothing to replace");
   constexpr int kPieces = 1, kTrainerSpec = 2, kPieceText = 1;
   return map_fields(proto, [&](int field, std::string v) {
     if (field == kPieces)
