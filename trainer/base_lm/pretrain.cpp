@@ -93,8 +93,9 @@ PretrainReport pretrain_base(LlamaModel& model, const PretrainCorpus& corpus, co
     r.last_loss = loss;
     progress.advance(1);
     progress.set_status(fmt::format("loss {:.4f}", loss));
-    // Copying forms abruptly (a phase change), so it is logged along the way.
-    if ((step + 1) % std::max<int64_t>(1, o.pretrain_steps / 10) == 0)
+    // Copying forms abruptly (a phase change), so it is logged along the way; the
+    // caller measures the finished base.
+    if ((step + 1) % std::max<int64_t>(1, o.pretrain_steps / 10) == 0 && step + 1 < o.pretrain_steps)
       spdlog::info("base-lm pretrain: step {}, copies {:.1f}% of held-out random codes", step + 1,
                    100 * copy_accuracy(model, corpus, tokenizer, 16));
   }

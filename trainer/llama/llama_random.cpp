@@ -51,6 +51,14 @@ torch::Tensor draw(const PlannedTensor& p, uint64_t seed, size_t index, torch::S
   return t.to(type).contiguous();
 }
 
+// Every planned tensor drawn in float32, by name.
+std::map<std::string, torch::Tensor> planned_weights(const LlamaConfig& c, uint64_t seed, double initializer_range) {
+  const std::vector<PlannedTensor> plan = plan_tensors(c);
+  std::map<std::string, torch::Tensor> out;
+  for (size_t i = 0; i < plan.size(); ++i) out[plan[i].name] = draw(plan[i], seed, i, torch::kFloat32, initializer_range);
+  return out;
+}
+
 const char* hf_dtype_name(DType d) {
   switch (d) {
     case DType::F32: return "float32";
@@ -70,20 +78,13 @@ std::string shard_name(size_t k, size_t n) {
 
 std::map<std::string, torch::Tensor> random_llama_weights(const LlamaConfig& c, uint64_t seed) {
   validate_llama_config(c, "random_llama_weights");
-  const std::vector<PlannedTensor> plan = plan_tensors(c);
-  std::map<std::string, torch::Tensor> out;
-  for (size_t i = 0; i < plan.size(); ++i) out[plan[i].name] = draw(plan[i], seed, i, torch::kFloat32);
-  return out;
+  return planned_weights(c, seed, 0);
 }
 
 std::map<std::string, torch::Tensor> llama_training_init(const LlamaConfig& c, uint64_t seed, double initializer_range) {
   validate_llama_config(c, "llama_training_init");
   if (!(initializer_range > 0)) throw internal_error("llama_training_init: initializer_range must be positive");
-  const std::vector<PlannedTensor> plan = plan_tensors(c);
-  std::map<std::string, torch::Tensor> out;
-  for (size_t i = 0; i < plan.size(); ++i)
-    out[plan[i].name] = draw(plan[i], seed, i, torch::kFloat32, initializer_range);
-  return out;
+  return planned_weights(c, seed, initializer_range);
 }
 
 void write_random_llama(const std::string& dir, const LlamaConfig& config, uint64_t seed, DType dtype,
