@@ -88,7 +88,8 @@ finetune:
   global_batch: 16
   micro_batch: 8
   warmup_steps: 60
-  answer_noise: 0.5          # T2M-GPT's pkeep 0.5: text-only top-3 R-Precision 0.70 against 0.54
+  answer_noise: 0.5          # T2M-GPT's pkeep 0.5, the key list kept clean (docs/method.md#answer-noise)
+  key_list_weight: 5         # the key list's few tokens count 5 times (docs/method.md#key-list-weight)
   schedule: cosine
   min_lr: 3.0e-4
   val_every: 200

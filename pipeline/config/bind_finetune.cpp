@@ -17,6 +17,7 @@ void bind(Binder& b, FinetuneOptions& o) {
   b.field("activation_checkpointing", o.activation_checkpointing);
   b.field("loss_on", o.loss_on).one_of({"response", "all"});
   b.field("answer_noise", o.answer_noise).min(0.0).max(0.9);
+  b.field("key_list_weight", o.key_list_weight).min(1).max(100);
   b.field("lr", o.lr).greater_than(0.0);
   b.field("min_lr", o.min_lr).min(0.0);
   b.field("schedule", o.schedule).one_of({"constant", "cosine"});

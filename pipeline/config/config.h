@@ -51,7 +51,8 @@ Config parse_config(const std::string& yaml_text, const std::string& source,
 std::string dump_config(const Config& c, const std::string& section = "");
 
 // The result-deciding config text of `sections`: one "section.key: value" line per
-// setting (values in YAML flow form), leaving out every key of `excluded_keys`
+// setting (values in YAML flow form; an entry of `sections` may name one key of a
+// section, "instruct.key_answer"), leaving out every key of `excluded_keys`
 // ("vqvae.train.log_every", or a whole sub-section such as "vqvae.train"). Options that
 // cannot change a result (how often it is logged or saved, how it is launched) are
 // excluded, so changing them leaves the text, and a stamp or resume fingerprint made of

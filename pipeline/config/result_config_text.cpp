@@ -32,9 +32,18 @@ std::string result_config_text(const Config& c, const std::vector<std::string>& 
   const std::set<std::string> excluded(excluded_keys.begin(), excluded_keys.end());
   std::set<std::string> seen;
   std::string out;
-  for (const auto& section : sections) {
-    const YAML::Node root = YAML::Load(dump_config(c, section));
-    flatten(root[section], section, excluded, seen, out);
+  for (const auto& entry : sections) {
+    // A section ("instruct"), or one key of it ("instruct.key_answer").
+    const std::string section = entry.substr(0, entry.find('.'));
+    YAML::Node node = YAML::Load(dump_config(c, section))[section];
+    for (size_t from = section.size(); from < entry.size();) {
+      const size_t end = std::min(entry.find('.', from + 1), entry.size());
+      const YAML::Node child = static_cast<const YAML::Node&>(node)[entry.substr(from + 1, end - from - 1)];
+      if (!child) throw internal_error("config key '" + entry + "' does not exist");
+      node.reset(child);  // rebinding: `node = child` would write into the tree
+      from = end;
+    }
+    flatten(node, entry, excluded, seen, out);
   }
   for (const auto& key : excluded)
     if (!seen.count(key))

@@ -1,3 +1,4 @@
+#include "dataprep/instruct/answer_layout.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/base_lm/base_lm.h"
 
@@ -8,7 +9,8 @@ std::string tokenizer_source(const Config& c) {
 }
 BaseLmInputs inputs_of(const Config& c) {
   return {tokenizer_source(c), c.in_work_dir(c.base_lm.motions.empty() ? c.data.output : c.base_lm.motions),
-          c.in_work_dir(c.base_lm.codes.empty() ? c.tokenize.output : c.base_lm.codes)};
+          c.in_work_dir(c.base_lm.codes.empty() ? c.tokenize.output : c.base_lm.codes),
+          AnswerLayouts(c.instruct).any_keys_first()};
 }
 }  // namespace
 
@@ -24,7 +26,7 @@ Stage make_base_lm_stage() {
       "nothing is downloaded; with a real LLaMA, leave base_lm.create off and point\n"
       "model.dir at it.";
   s.in_pipeline = true;
-  s.sections = {"base_lm", "model"};
+  s.sections = {"base_lm", "model", "instruct.key_answer"};  // the last decides the runs documents
   s.inputs = [](const Config& c) {
     if (!c.base_lm.create) return std::vector<std::string>{};
     const BaseLmInputs in = inputs_of(c);

@@ -29,6 +29,21 @@ TEST(ResultConfigText, OneLinePerSettingWithoutTheExcludedOnes) {
   EXPECT_EQ(result_config_text(v, {"vqvae"}, {"vqvae.train"}), result_config_text(Config{}, {"vqvae"}, {"vqvae.train"}));
 }
 
+// One key of a section, as base-lm takes instruct.key_answer: that line only, any depth.
+TEST(ResultConfigText, OneKeyOfASection) {
+  const Config c = parse_config("instruct:\n  key_answer: keys_first\n  captions: all\n", "t");
+  EXPECT_EQ(result_config_text(c, {"instruct.key_answer"}, {}), "instruct.key_answer: keys_first\n");
+  EXPECT_EQ(result_config_text(Config{}, {"instruct.key_answer"}, {}), "instruct.key_answer: in_place\n");
+  const Config v = parse_config("vqvae:\n  train:\n    lr: 0.5\n", "t");
+  EXPECT_EQ(result_config_text(v, {"vqvae.train.lr"}, {}), "vqvae.train.lr: 0.5\n");
+  const std::string model = result_config_text(v, {"vqvae.model"}, {});
+  EXPECT_NE(model.find("vqvae.model.nb_code: "), std::string::npos) << model;
+  EXPECT_EQ(model.find("train"), std::string::npos) << model;
+  // The whole section is still there after a key was read from it.
+  EXPECT_NE(result_config_text(v, {"vqvae.train.lr", "vqvae"}, {}).find("vqvae.train.steps"), std::string::npos);
+  EXPECT_THROW(result_config_text(c, {"instruct.key_anwser"}, {}), Error);
+}
+
 TEST(ResultConfigText, AnExcludedKeyMustExistInsideTheSections) {
   const Config c;
   EXPECT_THROW(result_config_text(c, {"finetune"}, {"finetune.log_evry"}), Error);

@@ -165,11 +165,51 @@ TEST(PretrainCorpus, CopyDocumentsRepeatRandomCodesInTheirShare) {
     const std::string h = half.document(i);
     const bool copy = h.find('\n') != std::string::npos && !train_lists.count(h.substr(0, h.find('\n')));
     copies += copy;
-    if (!copy) EXPECT_EQ(h, plain.document(i)) << "the other kinds keep their documents";
+    if (!copy) {
+      EXPECT_EQ(h, plain.document(i)) << "the other kinds keep their documents";
+    }
   }
   EXPECT_GT(codes_seen_above_60, 1000);
   EXPECT_GT(copies, 160);  // about half of 400
   EXPECT_LT(copies, 240);
+}
+
+// Run documents (runs): a train code list cut into 2 to 6 runs by ';', runs possibly
+// empty, each run's codes in their order, in one document of four.
+TEST(PretrainCorpus, RunDocumentsCutATrainListBySemicolons) {
+  MotionsFile m;
+  CodesFile c;
+  tiny_dataset(&m, &c);
+  const PretrainCorpus plain(m, c, "x", 7), runs(m, c, "x", 7, 0.0, true);
+  std::set<std::string> train_lists;
+  for (int64_t i = 0; i < 4; ++i) {
+    std::string list;
+    for (int k = 0; k < 5; ++k) list += (k ? "," : "") + std::to_string(10 * i + k);
+    train_lists.insert(list);
+  }
+  int run_docs = 0, empty_runs = 0;
+  std::set<size_t> counts;
+  for (int64_t i = 0; i < 400; ++i) {
+    const std::string d = runs.document(i);
+    EXPECT_EQ(plain.document(i).find(';'), std::string::npos);
+    if (d.find(';') == std::string::npos) continue;
+    ++run_docs;
+    EXPECT_EQ(d.find_first_not_of("0123456789,;"), std::string::npos) << d;
+    const std::vector<std::string> parts = split(d, ';');
+    counts.insert(parts.size());
+    std::string joined;
+    for (const std::string& p : parts) {
+      empty_runs += p.empty();
+      EXPECT_TRUE(p.empty() || (p.front() != ',' && p.back() != ',')) << d;
+      if (!p.empty()) joined += (joined.empty() ? "" : ",") + p;
+    }
+    EXPECT_TRUE(train_lists.count(joined)) << d;
+  }
+  EXPECT_GT(run_docs, 400 / 4 - 40);  // one kind in four
+  EXPECT_LT(run_docs, 400 / 4 + 40);
+  EXPECT_GT(empty_runs, 0);
+  EXPECT_EQ(*counts.begin(), 2u);
+  EXPECT_EQ(*counts.rbegin(), 6u);
 }
 
 // The base starts from LLaMA's training init: matrices N(0, 0.02^2), norms exactly 1.

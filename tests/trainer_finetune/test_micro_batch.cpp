@@ -72,9 +72,10 @@ TEST(MicroBatch, AnswerNoiseTouchesOnlyAnswerCodeInputs) {
   s.motion.assign(40, 0);
   s.caption.assign(40, 0);
   const MicroBatch clean = make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU);
-  const AnswerNoise noise{0.5, {20, 21, 22}, 7};
+  const AnswerTraining noise{0.5, 1, {{20, 21, 22}}, -1, 7};
   const MicroBatch noisy = make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &noise);
   EXPECT_TRUE(torch::equal(noisy.targets, clean.targets));
+  EXPECT_EQ(noisy.loss_tokens, clean.loss_tokens);
   EXPECT_TRUE(torch::equal(noisy.tokens, make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &noise).tokens));
   int changed = 0;
   for (int64_t b = 0; b < 40; ++b) {
@@ -96,22 +97,131 @@ TEST(MicroBatch, AnswerNoiseTouchesOnlyAnswerCodeInputs) {
   const MicroBatch half = make_micro_batch(s, {39, 7}, 512, LossOn::Response, torch::kCPU, &noise);
   EXPECT_EQ(row(half.tokens, 0), row(noisy.tokens, 39));
   EXPECT_EQ(row(half.tokens, 1), row(noisy.tokens, 7));
-  const AnswerNoise other{0.5, {20, 21, 22}, 8};
+  const AnswerTraining other{0.5, 1, {{20, 21, 22}}, -1, 8};
   EXPECT_FALSE(torch::equal(noisy.tokens, make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &other).tokens));
-  const AnswerNoise off{0.0, {20, 21, 22}, 7};
+  const AnswerTraining off{0.0, 1, {{20, 21, 22}}, -1, 7};
   EXPECT_TRUE(torch::equal(clean.tokens, make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &off).tokens));
 }
 
-// The code tokens of LLaMA's tokenizer are its ten digit pieces.
+// A code token is redrawn within its form (bare codes 20-22, comma-led codes 40-42), and
+// a keys_first answer's key list — its tokens before the ';' piece (9) — stays clean.
+TEST(MicroBatch, AnswerNoiseKeepsFormsAndTheKeyList) {
+  // 40 copies of [1 10 | 20 41 9 22 40 42 2]: prompt_len 2, the list "20 ,41" then ';'.
+  InstructionSplit s;
+  std::vector<int64_t> all;
+  for (int i = 0; i < 40; ++i) {
+    s.tokens.insert(s.tokens.end(), {1, 10, 20, 41, 9, 22, 40, 42, 2});
+    s.offsets.push_back(9 * i);
+    s.prompt_len.push_back(2);
+    all.push_back(i);
+  }
+  s.offsets.push_back(9 * 40);
+  s.task.assign(40, 3);
+  s.motion.assign(40, 0);
+  s.caption.assign(40, 0);
+  const AnswerTraining noise{0.5, 1, {{20, 21, 22}, {40, 41, 42}}, 9, 3};
+  const MicroBatch noisy = make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &noise);
+  int changed = 0;
+  for (int64_t b = 0; b < 40; ++b) {
+    const std::vector<int64_t> a = row(noisy.tokens, b);
+    EXPECT_EQ(std::vector<int64_t>(a.begin(), a.begin() + 5), (std::vector<int64_t>{1, 10, 20, 41, 9})) << b;
+    EXPECT_TRUE(a[5] >= 20 && a[5] <= 22) << a[5];
+    EXPECT_TRUE(a[6] >= 40 && a[6] <= 42) << a[6];
+    EXPECT_TRUE(a[7] >= 40 && a[7] <= 42) << a[7];
+    EXPECT_EQ(a[8], 2);
+    changed += (a[5] != 22) + (a[6] != 40) + (a[7] != 42);
+  }
+  EXPECT_GT(changed, 120 / 5);
+  EXPECT_LT(changed, 120 / 2);
+  // Without a list end (time-order answers) the list's codes are noised like the others.
+  const AnswerTraining no_list{0.5, 1, {{20, 21, 22}, {40, 41, 42}}, -1, 3};
+  const MicroBatch all_noisy = make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &no_list);
+  int list_changed = 0;
+  for (int64_t b = 0; b < 40; ++b) {
+    const std::vector<int64_t> a = row(all_noisy.tokens, b);
+    list_changed += (a[2] != 20) + (a[3] != 41);
+  }
+  EXPECT_GT(list_changed, 0);
+}
+
+// The code tokens of LLaMA's tokenizer are its ten digit pieces, one form.
 TEST(MicroBatch, CodeTokensOfTheLlamaTokenizerAreItsDigits) {
   MG_REQUIRE_FIXTURES();
-  const std::vector<int64_t> ids = code_token_ids(test::fixture("llama/tokenizer.model"));
-  ASSERT_EQ(ids.size(), 10u);
+  const AnswerTraining noise = answer_training(test::fixture("llama/tokenizer.model"), 0.5, 1);
+  ASSERT_EQ(noise.forms.size(), 1u);
+  ASSERT_EQ(noise.forms[0].size(), 10u);
   const Tokenizer tokenizer(test::fixture("llama/tokenizer.model"));
   std::string digits;
-  for (int64_t id : ids) digits += tokenizer.piece(int(id));
+  for (int64_t id : noise.forms[0]) digits += tokenizer.piece(int(id));
   std::sort(digits.begin(), digits.end());
   EXPECT_EQ(digits, "0123456789");
+  EXPECT_EQ(noise.noise, 0.5);
+  if (noise.list_end >= 0) EXPECT_EQ(tokenizer.piece(int(noise.list_end)), ";");
+}
+
+// The demo's tokenizer (code pieces with their comma, and ';'): two forms of one piece
+// per code each, and the list end.
+TEST(MicroBatch, CodeTokensOfTheDemoTokenizerComeInTwoForms) {
+  test::TempDir dir;
+  TokenizerTrainOptions o;
+  for (int c = 0; c < 64; ++c) {
+    o.whole_pieces.push_back(std::to_string(c));
+    o.whole_pieces.push_back("," + std::to_string(c));
+  }
+  o.whole_pieces.push_back(";");
+  o.vocab_size = 500;
+  std::vector<std::string> text;
+  for (int i = 0; i < 200; ++i) text.push_back("a person walks forward, turns and sits down number " + std::to_string(i));
+  train_tokenizer(text, dir / "demo", o);
+  const AnswerTraining noise = answer_training(dir / "demo.model", 0.5, 1);
+  ASSERT_EQ(noise.forms.size(), 2u);
+  const Tokenizer tokenizer(dir / "demo.model");
+  std::vector<std::string> bare, comma;
+  for (int64_t id : noise.forms[0]) bare.push_back(tokenizer.piece(int(id)));
+  for (int64_t id : noise.forms[1]) comma.push_back(tokenizer.piece(int(id)));
+  // Every code piece is there; BPE may have learned other digit pieces from the text.
+  for (int c = 0; c < 64; ++c) {
+    EXPECT_NE(std::find(bare.begin(), bare.end(), std::to_string(c)), bare.end()) << c;
+    EXPECT_NE(std::find(comma.begin(), comma.end(), "," + std::to_string(c)), comma.end()) << c;
+  }
+  EXPECT_EQ(comma.size(), 64u);
+  ASSERT_GE(noise.list_end, 0);
+  EXPECT_EQ(tokenizer.piece(int(noise.list_end)), ";");
+}
+
+// key_list_weight w: the targets of a keys_first answer's list, its ';' included, count w
+// times — the summed loss is the plain one plus (w - 1) times their cross-entropy, worked
+// out here from the full logits; answers without a ';' are not weighted.
+TEST(SummedTokenLoss, KeyListTargetsCountKeyListWeightTimes) {
+  test::TempDir tmp;
+  test::TinySetup setup = test::make_tiny_setup(tmp.path());
+  ModelOptions m;
+  LoraOptions lora;
+  lora.rank = 4;
+  LoadedLlama l = load_llama(setup.model_dir, m, &lora);
+  l.model->eval();
+  // [1 5 | 20 21 9 22 23 2] (list 20 21, ';' = 9) and [1 6 7 | 24 25 2] (no list).
+  InstructionSplit s;
+  s.tokens = {1, 5, 20, 21, 9, 22, 23, 2, 1, 6, 7, 24, 25, 2};
+  s.offsets = {0, 8, 14};
+  s.prompt_len = {2, 3};
+  s.task = {3, 0};
+  s.motion = {0, 1};
+  s.caption = {0, 1};
+  const AnswerTraining weighted{0.0, 3, {{20, 21, 22, 23, 24, 25}}, 9, 0};
+  const MicroBatch plain = make_micro_batch(s, {0, 1}, 512, LossOn::Response, torch::kCPU);
+  const MicroBatch mb = make_micro_batch(s, {0, 1}, 512, LossOn::Response, torch::kCPU, &weighted);
+  EXPECT_TRUE(torch::equal(mb.tokens, plain.tokens));
+  EXPECT_TRUE(torch::equal(mb.targets, plain.targets));
+  // Row 0's list targets 20, 21, ';' sit at positions 1, 2, 3 (T = 8): two more counts each.
+  EXPECT_EQ(mb.repeated, (std::vector<int64_t>{1, 1, 2, 2, 3, 3}));
+  EXPECT_EQ(mb.loss_tokens, plain.loss_tokens + 6);
+  torch::NoGradGuard g;
+  torch::Tensor logp = torch::log_softmax(l.model->forward(mb.tokens, mb.lengths).to(torch::kFloat64), -1);
+  double list = 0;
+  for (int64_t t : {1, 2, 3}) list -= logp[0][t][s.tokens[size_t(t) + 1]].item<double>();
+  const double base = summed_token_loss(*l.model, plain).item<double>();
+  EXPECT_NEAR(summed_token_loss(*l.model, mb).item<double>(), base + 2 * list, 1e-4 * (base + 2 * list));
 }
 
 TEST(SummedTokenLoss, EqualsCrossEntropyOfTheFullLogits) {

@@ -37,7 +37,7 @@ BaseLmReport create_base_lm(const std::string& dir, const BaseLmInputs& inputs, 
   BaseLmReport r;
   if (o.pretrain_steps > 0) {
     const PretrainCorpus corpus(read_motions_index(inputs.motions), read_codes(inputs.codes), inputs.codes, seed,
-                                o.pretrain_copy_share);
+                                o.pretrain_copy_share, inputs.runs);
     LlamaModel model(c, llama_training_init(c, seed), torch::kFloat32, "initialised base");
     const PretrainReport p = pretrain_base(model, corpus, tok, o);
     r.copy_accuracy = copy_accuracy(model, corpus, tok, 32);

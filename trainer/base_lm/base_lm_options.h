@@ -3,7 +3,7 @@
 // (the demo). No weights ship with the project and none are downloaded, so the demo
 // builds a LLaMA in the Hugging Face layout around the tokenizer `instruct` trained and,
 // with pretrain_steps, pretrains it as a plain language model on text the dataset
-// offers (captions, code lists, repeated lists; copies of random codes) — never the
+// offers (captions, code lists, repeated lists, lists cut into runs; copies of random codes) — never the
 // instructions or a caption paired with its codes: LoRA fine-tuning alone learns the
 // task, as in the paper (docs/method.md#the-demos-base-model). With real weights leave create off.
 #include <cstdint>

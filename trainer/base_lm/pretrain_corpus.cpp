@@ -1,5 +1,7 @@
 #include "trainer/base_lm/pretrain_corpus.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "core/random.h"
 
@@ -12,8 +14,8 @@ constexpr uint64_t kCopyStream = 43;
 }
 
 PretrainCorpus::PretrainCorpus(const MotionsFile& m, const CodesFile& c, const std::string& source, uint64_t seed,
-                               double copy_share)
-    : codebook_size_(c.codebook_size), seed_(seed), copy_share_(copy_share) {
+                               double copy_share, bool runs)
+    : codebook_size_(c.codebook_size), seed_(seed), copy_share_(copy_share), runs_(runs) {
   std::vector<char> train(size_t(m.clips()), 0);
   for (int32_t i : m.splits.at("train")) train[size_t(i)] = 1;
   for (size_t k = 0; k < m.caption_text.size(); ++k)
@@ -22,9 +24,15 @@ PretrainCorpus::PretrainCorpus(const MotionsFile& m, const CodesFile& c, const s
   if (it != c.splits.end())
     for (int32_t s : it->second) {
       std::string list;
-      for (int64_t k = c.offsets[size_t(s)]; k < c.offsets[size_t(s) + 1]; ++k)
+      std::vector<int64_t> seq;
+      for (int64_t k = c.offsets[size_t(s)]; k < c.offsets[size_t(s) + 1]; ++k) {
         list += (list.empty() ? "" : ",") + std::to_string(c.codes[size_t(k)]);
-      if (!list.empty()) code_lists_.push_back(std::move(list));
+        seq.push_back(c.codes[size_t(k)]);
+      }
+      if (!list.empty()) {
+        code_lists_.push_back(std::move(list));
+        code_seqs_.push_back(std::move(seq));
+      }
     }
   if (captions_.empty() || code_lists_.empty())
     throw bad_input("the train split has no captions or no code lists to pretrain on").file(source)
@@ -39,7 +47,7 @@ std::string PretrainCorpus::document(int64_t index) const {
     if (copy.uniform(0, 1) < copy_share_) return random_copy(copy, 3, 12);
   }
   SplitMix64 rng(seed_, {kDocumentStream, uint64_t(index)});
-  switch (rng.below(3)) {
+  switch (rng.below(runs_ ? 4 : 3)) {
     case 0: {
       std::string doc;
       for (int64_t n = rng.between(3, 6); n > 0; --n)
@@ -48,9 +56,23 @@ std::string PretrainCorpus::document(int64_t index) const {
     }
     case 1:
       return code_lists_[rng.below(code_lists_.size())];
-    default: {
+    case 2: {
       const std::string& list = code_lists_[rng.below(code_lists_.size())];
       return list + "\n" + list;
+    }
+    default: {
+      // Cut points drawn with replacement, so a run may be empty (adjacent keys).
+      const std::vector<int64_t>& seq = code_seqs_[rng.below(code_seqs_.size())];
+      std::vector<size_t> cuts(size_t(rng.between(1, 5)));
+      for (size_t& cut : cuts) cut = size_t(rng.below(seq.size() + 1));
+      std::sort(cuts.begin(), cuts.end());
+      std::string doc;
+      size_t next = 0;
+      for (size_t k = 0; k <= seq.size(); ++k) {
+        for (; next < cuts.size() && cuts[next] == k; ++next) doc += ";";
+        if (k < seq.size()) doc += (doc.empty() || doc.back() == ';' ? "" : ",") + std::to_string(seq[k]);
+      }
+      return doc;
     }
   }
 }

@@ -5,6 +5,9 @@
 //   codes     the code list of a random train sequence, "12,40,301,..."
 //   repeat    a code list, a line break, and the same list again (text that repeats
 //             itself, which is where language models learn to copy from the context)
+//   runs      (with `runs`) a code list cut into 2 to 6 runs by ';' at random points,
+//             runs possibly empty: keys_first answers separate their runs so, and a
+//             piece the base never saw keeps a head row LoRA hardly raises
 //   copy      3 to 12 uniformly random codes, a line break, the same codes again: only
 //             copying by content predicts the second half, which is what a key
 //             condition asks (docs/method.md#the-demos-base-model); a `copy_share` of
@@ -26,7 +29,7 @@ class PretrainCorpus {
  public:
   // mg::Error (BadInput) naming the file when the train split has no caption or code list.
   PretrainCorpus(const MotionsFile& motions, const CodesFile& codes, const std::string& source, uint64_t seed,
-                 double copy_share = 0);
+                 double copy_share = 0, bool runs = false);
   // Document `index` as text.
   std::string document(int64_t index) const;
   // Uniformly random codes, a line break, and the same codes again, from a stream of its
@@ -38,9 +41,11 @@ class PretrainCorpus {
  private:
   std::string random_copy(SplitMix64& rng, int64_t min_codes, int64_t max_codes) const;
   std::vector<std::string> captions_, code_lists_;
+  std::vector<std::vector<int64_t>> code_seqs_;  // code_lists_ as numbers
   int64_t codebook_size_;
   uint64_t seed_;
   double copy_share_;
+  bool runs_;
 };
 
 }  // namespace mg

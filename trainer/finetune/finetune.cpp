@@ -106,7 +106,7 @@ class Trainer {
   LrSchedule schedule_;
   torch::Device device_;
   LossOn loss_on_;
-  AnswerNoise noise_;
+  AnswerTraining answers_;
   CheckpointStore store_;
   std::vector<float> sync_;    // (n + kExtras) gradient sync buffer, allocated once
   std::string fingerprint_;
@@ -140,7 +140,7 @@ Trainer::Trainer(const FinetuneJob& job, Communicator& comm, FinetuneInputs& in)
       adam_(lora_, {o_.beta1, o_.beta2, o_.eps, o_.weight_decay}),
       schedule_(schedule_of(o_)),
       device_(in.llama.model->device()), loss_on_(o_.loss_on == "all" ? LossOn::All : LossOn::Response),
-      noise_{o_.answer_noise, in.code_tokens, 0},
+      answers_(in.answers),
       store_(checkpoints_dir(job.output_dir), o_.keep_last),
       sync_(grads_.size() + kExtras), fingerprint_(run_fingerprint(job, comm.size())) {
   state_.recipe = kRecipe;
@@ -174,10 +174,10 @@ StepOutcome Trainer::train_step(int64_t step) {
   model_.train(true);
   double loss_sum = 0;
   int64_t loss_tokens = 0, real_tokens = 0;
-  noise_.seed = seed_for(uint64_t(job_.seed), {kAnswerNoiseStream, uint64_t(step)});
+  answers_.seed = seed_for(uint64_t(job_.seed), {kAnswerNoiseStream, uint64_t(step)});
   for (const auto& examples : sampler_.rank_micro_batches(step)) {
     MicroBatch mb = make_micro_batch(train_, examples, o_.max_seq_len, loss_on_, device_,
-                                     noise_.share > 0 ? &noise_ : nullptr);
+                                     &answers_);
     real_tokens += mb.real_tokens;
     if (mb.loss_tokens == 0) continue;
     torch::Tensor loss = summed_token_loss(model_, mb);
@@ -291,8 +291,8 @@ FinetuneResult Trainer::run() {
     metrics = std::make_unique<MetricsCsv>(job_.output_dir + "/metrics.csv", kMetricColumns,
                                            resumed_ ? state_.step : -1);
     spdlog::info("finetune: {} ranks x {} micro-batches of {} = global batch {}; {} LoRA parameters; "
-                 "loss on {}; answer noise {}", comm_.size(), sampler_.accumulation_steps(), o_.micro_batch,
-                 o_.global_batch, grads_.size(), o_.loss_on, o_.answer_noise);
+                 "loss on {}; answer noise {}; key list weight {}", comm_.size(), sampler_.accumulation_steps(),
+                 o_.micro_batch, o_.global_batch, grads_.size(), o_.loss_on, o_.answer_noise, o_.key_list_weight);
   }
   FinetuneResult result;
   const auto start = Clock::now();

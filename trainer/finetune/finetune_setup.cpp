@@ -64,7 +64,8 @@ FinetuneInputs load_finetune_inputs(const FinetuneJob& job, int world_size) {
   require_file(job.instructions_path, "finetune.instructions", "run `motiongpt instruct` first");
   const LlamaConfig config = read_llama_config(job.model_dir);
   check_tokenizer(job, read_instructions_header(job.instructions_path), config);
-  if (o.answer_noise > 0) in.code_tokens = code_token_ids(job.tokenizer_path);
+  if (o.answer_noise > 0 || o.key_list_weight > 1)
+    in.answers = answer_training(job.tokenizer_path, o.answer_noise, o.key_list_weight);
   in.data = read_instructions(job.instructions_path);
   check_token_ids(nonempty_split(in.data, o.train_split, job.instructions_path, "finetune.train_split"),
                   config.vocab_size, job.instructions_path, o.train_split);

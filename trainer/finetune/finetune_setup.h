@@ -9,6 +9,7 @@
 #include "dataprep/h5/instructions_file.h"
 #include "trainer/distributed/communicator.h"
 #include "trainer/finetune/finetune.h"
+#include "trainer/finetune/micro_batch.h"
 #include "trainer/llama/llama.h"
 
 namespace mg {
@@ -16,7 +17,7 @@ namespace mg {
 struct FinetuneInputs {
   InstructionsFile data;   // train (and val) splits
   LoadedLlama llama;       // base model with fresh (or init_adapter) LoRA
-  std::vector<int64_t> code_tokens;  // the tokenizer's code tokens when answer_noise > 0
+  AnswerTraining answers;  // answer_training() when answer_noise or key_list_weight asks for it
   int accumulation = 1;    // micro-batches per rank per optimizer step
 };
 

@@ -9,22 +9,61 @@
 
 namespace mg {
 
-std::vector<int64_t> code_token_ids(const std::string& tokenizer_path) {
+AnswerTraining answer_training(const std::string& tokenizer_path, double noise, int64_t key_list_weight) {
   const Tokenizer tokenizer(tokenizer_path);
-  std::vector<int64_t> ids;
+  const auto digits = [](const std::string& p, size_t from) {
+    return p.size() > from && std::all_of(p.begin() + long(from), p.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  AnswerTraining a;
+  a.noise = noise;
+  a.key_list_weight = key_list_weight;
+  a.forms.resize(2);
   for (int id = 0; id < tokenizer.vocab_size(); ++id) {
     const std::string p = tokenizer.piece(id);
-    if (!p.empty() && std::all_of(p.begin(), p.end(), [](char c) { return c >= '0' && c <= '9'; })) ids.push_back(id);
+    if (digits(p, 0)) a.forms[0].push_back(id);
+    else if (!p.empty() && p[0] == ',' && digits(p, 1)) a.forms[1].push_back(id);
+    else if (p == ";") a.list_end = id;
   }
-  if (ids.empty())
+  if (noise > 0 && a.forms[0].empty())
     throw bad_input("has no piece made only of digits: answer noise has no code tokens to draw")
         .file(tokenizer_path).field("finetune.answer_noise");
-  return ids;
+  if (a.forms[1].empty()) a.forms.pop_back();
+  return a;
 }
+
+namespace {
+
+// Noise and key-list weights on row b (example i, its first L tokens src).
+void shape_answer(MicroBatch& mb, torch::TensorAccessor<int64_t, 1> tok, const AnswerTraining& a, const int32_t* src,
+                  int64_t L, int64_t answer, int64_t row_start, uint64_t example) {
+  // The key list: the answer's tokens before its first ';' (none: no list).
+  int64_t list_end = answer;
+  if (a.list_end >= 0) {
+    const int32_t* end = std::find(src + answer, src + L, int32_t(a.list_end));
+    if (end != src + L) list_end = end - src;
+  }
+  if (a.noise > 0) {
+    SplitMix64 rng(a.seed, {example});
+    for (int64_t t = list_end; t + 1 < L; ++t)
+      for (const std::vector<int64_t>& form : a.forms)
+        if (std::binary_search(form.begin(), form.end(), int64_t(src[t]))) {
+          if (rng.uniform(0, 1) < a.noise) tok[t] = form[size_t(rng.below(form.size()))];
+          break;
+        }
+  }
+  if (list_end > answer && list_end < L)  // the list's targets, its ';' included
+    for (int64_t t = answer; t <= list_end; ++t)
+      for (int64_t k = 1; k < a.key_list_weight; ++k) {
+        mb.repeated.push_back(row_start + t - 1);
+        ++mb.loss_tokens;
+      }
+}
+
+}  // namespace
 
 MicroBatch make_micro_batch(const InstructionSplit& split, const std::vector<int64_t>& examples,
                             int64_t max_len, LossOn loss_on, const torch::Device& device,
-                            const AnswerNoise* noise) {
+                            const AnswerTraining* answers) {
   const int64_t B = int64_t(examples.size());
   std::vector<int64_t> len(examples.size());
   int64_t T = 1;
@@ -40,20 +79,15 @@ MicroBatch make_micro_batch(const InstructionSplit& split, const std::vector<int
   for (int64_t b = 0; b < B; ++b) {
     const int64_t i = examples[size_t(b)], L = len[size_t(b)];
     const int32_t* src = split.tokens.data() + split.offsets[size_t(i)];
+    const int64_t answer = std::max<int64_t>(1, split.prompt_len[size_t(i)]);
     // Token t is in the loss from `first` on; it is predicted at position t - 1.
-    const int64_t first = loss_on == LossOn::All ? 1 : std::max<int64_t>(1, split.prompt_len[size_t(i)]);
+    const int64_t first = loss_on == LossOn::All ? 1 : answer;
     for (int64_t t = 0; t < L; ++t) tok[b][t] = src[t];
-    if (noise && noise->share > 0) {
-      SplitMix64 rng(noise->seed, {uint64_t(i)});
-      const auto& codes = noise->code_tokens;
-      for (int64_t t = std::max<int64_t>(1, split.prompt_len[size_t(i)]); t + 1 < L; ++t)
-        if (std::binary_search(codes.begin(), codes.end(), int64_t(src[t])) && rng.uniform(0, 1) < noise->share)
-          tok[b][t] = codes[size_t(rng.below(codes.size()))];
-    }
     for (int64_t t = first; t < L; ++t) {
       tgt[b][t - 1] = src[t];
       ++mb.loss_tokens;
     }
+    if (answers) shape_answer(mb, tok[b], *answers, src, L, answer, b * T, uint64_t(i));
     mb.real_tokens += L;
   }
   mb.tokens = tokens.to(device);
@@ -67,6 +101,8 @@ torch::Tensor summed_token_loss(LlamaModel& model, const MicroBatch& batch) {
   const int64_t H = hidden.size(-1);
   torch::Tensor flat_targets = batch.targets.reshape({-1});                 // (B*T)
   torch::Tensor rows = flat_targets.ne(-1).nonzero().squeeze(1);            // (N)
+  if (!batch.repeated.empty())
+    rows = torch::cat({rows, torch::tensor(batch.repeated, torch::kInt64).to(rows.device())});
   return model.token_loss(hidden.reshape({-1, H}).index_select(0, rows), flat_targets.index_select(0, rows));
 }
 

@@ -25,28 +25,43 @@ struct MicroBatch {
   torch::Tensor tokens;      // (B,T) int64
   torch::Tensor lengths;     // (B) int64
   torch::Tensor targets;     // (B,T) int64, -1 = not in the loss
-  int64_t loss_tokens = 0;   // targets != -1
+  int64_t loss_tokens = 0;   // targets != -1, plus the repeated rows
   int64_t real_tokens = 0;   // sum of lengths (throughput counts these)
+  std::vector<int64_t> repeated;  // flat (b*T + t) loss rows counted again (key_list_weight)
 };
 
-// finetune.answer_noise: each input token of an answer (EOS excluded) that is a code
-// token becomes, with probability `share`, a code token drawn uniformly; the targets keep
-// the true tokens. Example i's draws come from SplitMix64(seed, {i}), so a step's noise is
-// a function of (seed, the step's examples) and a resumed run replays it.
-struct AnswerNoise {
-  double share = 0;
-  std::vector<int64_t> code_tokens;  // sorted ids of the pieces made only of digits
+// How fine-tuning shows the answers to the model (docs/method.md#answer-noise and
+// #key-list-weight).
+// noise (finetune.answer_noise): each input token of an answer (EOS excluded) that is a
+//   code token becomes, with this probability, a code token of the same form drawn
+//   uniformly (a bare code for a bare one, a comma-led one for a comma-led one, so the
+//   noisy answer still reads as a code list); the targets keep the true tokens. A
+//   keys_first answer's key list — its tokens before `list_end` — stays clean: it is the
+//   prompt's condition copied, not motion the model continues, and a corrupted key
+//   teaches the model to guess the next key instead of reading it. Example i's draws
+//   come from SplitMix64(seed, {i}), so a step's noise is a function of (seed, the step's
+//   examples) and a resumed run replays it.
+// key_list_weight (finetune.key_list_weight): the loss counts each target of a key list,
+//   its ';' included, this many times (and the step's token count with it), so the few
+//   tokens that copy the condition are not drowned by the motion's.
+struct AnswerTraining {
+  double noise = 0;
+  int64_t key_list_weight = 1;
+  std::vector<std::vector<int64_t>> forms;  // code token ids by form, each sorted
+  int64_t list_end = -1;                    // the ';' piece, -1 when the tokenizer has none
   uint64_t seed = 0;
 };
-// The digit-only pieces of the tokenizer at `path` (LLaMA's "0".."9"; the demo's one
-// piece per code), for AnswerNoise::code_tokens.
-std::vector<int64_t> code_token_ids(const std::string& tokenizer_path);
+// The code pieces of the tokenizer at `path`, by form: those made only of digits (LLaMA's
+// "0".."9"; the demo's "c"), then those of a comma and digits (the demo's ",c", when its
+// code pieces carry their comma); and its ';' piece. mg::Error naming the field when
+// noise is asked for and the tokenizer has no code piece.
+AnswerTraining answer_training(const std::string& tokenizer_path, double noise, int64_t key_list_weight);
 
 // Builds the micro-batch of `examples` (indices into `split`), each truncated to
-// max_len tokens, on `device`, with `noise` on the answers' input tokens when given.
+// max_len tokens, on `device`, with `answers` (noise, weights) when given.
 MicroBatch make_micro_batch(const InstructionSplit& split, const std::vector<int64_t>& examples,
                             int64_t max_len, LossOn loss_on, const torch::Device& device,
-                            const AnswerNoise* noise = nullptr);
+                            const AnswerTraining* answers = nullptr);
 
 // Sum (not mean) of the cross-entropy over the loss tokens, float32 scalar: the caller
 // divides by the global token count after the gradient sync. The LM head runs only on
