@@ -112,6 +112,17 @@ void tiny_dataset(MotionsFile* m, CodesFile* c) {
   c->splits = {{"train", {0, 1, 2, 3}}, {"val", {4}}, {"test", {5}}};
 }
 
+// The code lists of tiny_dataset's train sequences, as text.
+std::set<std::string> tiny_train_lists() {
+  std::set<std::string> lists;
+  for (int64_t i = 0; i < 4; ++i) {
+    std::string list;
+    for (int k = 0; k < 5; ++k) list += (k ? "," : "") + std::to_string(10 * i + k);
+    lists.insert(list);
+  }
+  return lists;
+}
+
 TEST(PretrainCorpus, OnlyTrainTextNeverTheTask) {
   MotionsFile m;
   CodesFile c;
@@ -141,12 +152,7 @@ TEST(PretrainCorpus, CopyDocumentsRepeatRandomCodesInTheirShare) {
   tiny_dataset(&m, &c);
   c.codebook_size = 512;
   const PretrainCorpus plain(m, c, "x", 7), all(m, c, "x", 7, 1.0), half(m, c, "x", 7, 0.5);
-  std::set<std::string> train_lists;
-  for (int64_t i = 0; i < 4; ++i) {
-    std::string list;
-    for (int k = 0; k < 5; ++k) list += (k ? "," : "") + std::to_string(10 * i + k);
-    train_lists.insert(list);
-  }
+  const std::set<std::string> train_lists = tiny_train_lists();
   int copies = 0, codes_seen_above_60 = 0;
   for (int64_t i = 0; i < 400; ++i) {
     const std::string d = all.document(i);
@@ -181,12 +187,7 @@ TEST(PretrainCorpus, RunDocumentsCutATrainListBySemicolons) {
   CodesFile c;
   tiny_dataset(&m, &c);
   const PretrainCorpus plain(m, c, "x", 7), runs(m, c, "x", 7, 0.0, true);
-  std::set<std::string> train_lists;
-  for (int64_t i = 0; i < 4; ++i) {
-    std::string list;
-    for (int k = 0; k < 5; ++k) list += (k ? "," : "") + std::to_string(10 * i + k);
-    train_lists.insert(list);
-  }
+  const std::set<std::string> train_lists = tiny_train_lists();
   int run_docs = 0, empty_runs = 0;
   std::set<size_t> counts;
   for (int64_t i = 0; i < 400; ++i) {

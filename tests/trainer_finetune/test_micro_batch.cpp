@@ -54,23 +54,34 @@ TEST(MicroBatch, AllTokensMaskAndTruncation) {
   EXPECT_EQ(mb.loss_tokens, 7);
 }
 
+// `copies` examples, each the tokens of `row` with `prompt_len` and `task`.
+InstructionSplit repeated_rows(const std::vector<int32_t>& row, int32_t prompt_len, uint8_t task, int copies) {
+  InstructionSplit s;
+  for (int i = 0; i < copies; ++i) {
+    s.offsets.push_back(int64_t(s.tokens.size()));
+    s.tokens.insert(s.tokens.end(), row.begin(), row.end());
+    s.prompt_len.push_back(prompt_len);
+  }
+  s.offsets.push_back(int64_t(s.tokens.size()));
+  s.task.assign(size_t(copies), task);
+  s.motion.assign(size_t(copies), 0);
+  s.caption.assign(size_t(copies), 0);
+  return s;
+}
+
+std::vector<int64_t> first_n(int n) {
+  std::vector<int64_t> v(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) v[size_t(i)] = i;
+  return v;
+}
+
 // finetune.answer_noise: only the answers' code tokens change in the input, to code
 // tokens, never the prompt, a separator or EOS; the targets are the clean batch's; the
 // same seed gives the same noise, and the share changed is what was asked for.
 TEST(MicroBatch, AnswerNoiseTouchesOnlyAnswerCodeInputs) {
   // 40 copies of [1 10 11 | 20 30 21 30 22 2]: prompt_len 3, codes 20-22, 30 a separator.
-  InstructionSplit s;
-  std::vector<int64_t> all;
-  for (int i = 0; i < 40; ++i) {
-    s.tokens.insert(s.tokens.end(), {1, 10, 11, 20, 30, 21, 30, 22, 2});
-    s.offsets.push_back(9 * i);
-    s.prompt_len.push_back(3);
-    all.push_back(i);
-  }
-  s.offsets.push_back(9 * 40);
-  s.task.assign(40, 2);
-  s.motion.assign(40, 0);
-  s.caption.assign(40, 0);
+  const InstructionSplit s = repeated_rows({1, 10, 11, 20, 30, 21, 30, 22, 2}, 3, 2, 40);
+  const std::vector<int64_t> all = first_n(40);
   const MicroBatch clean = make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU);
   const AnswerTraining noise{0.5, 1, {{20, 21, 22}}, -1, 7};
   const MicroBatch noisy = make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &noise);
@@ -107,18 +118,8 @@ TEST(MicroBatch, AnswerNoiseTouchesOnlyAnswerCodeInputs) {
 // a keys_first answer's key list — its tokens before the ';' piece (9) — stays clean.
 TEST(MicroBatch, AnswerNoiseKeepsFormsAndTheKeyList) {
   // 40 copies of [1 10 | 20 41 9 22 40 42 2]: prompt_len 2, the list "20 ,41" then ';'.
-  InstructionSplit s;
-  std::vector<int64_t> all;
-  for (int i = 0; i < 40; ++i) {
-    s.tokens.insert(s.tokens.end(), {1, 10, 20, 41, 9, 22, 40, 42, 2});
-    s.offsets.push_back(9 * i);
-    s.prompt_len.push_back(2);
-    all.push_back(i);
-  }
-  s.offsets.push_back(9 * 40);
-  s.task.assign(40, 3);
-  s.motion.assign(40, 0);
-  s.caption.assign(40, 0);
+  const InstructionSplit s = repeated_rows({1, 10, 20, 41, 9, 22, 40, 42, 2}, 2, 3, 40);
+  const std::vector<int64_t> all = first_n(40);
   const AnswerTraining noise{0.5, 1, {{20, 21, 22}, {40, 41, 42}}, 9, 3};
   const MicroBatch noisy = make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &noise);
   int changed = 0;
@@ -156,7 +157,9 @@ TEST(MicroBatch, CodeTokensOfTheLlamaTokenizerAreItsDigits) {
   std::sort(digits.begin(), digits.end());
   EXPECT_EQ(digits, "0123456789");
   EXPECT_EQ(noise.noise, 0.5);
-  if (noise.list_end >= 0) EXPECT_EQ(tokenizer.piece(int(noise.list_end)), ";");
+  if (noise.list_end >= 0) {
+    EXPECT_EQ(tokenizer.piece(int(noise.list_end)), ";");
+  }
 }
 
 // The demo's tokenizer (code pieces with their comma, and ';'): two forms of one piece
