@@ -192,17 +192,23 @@ TEST(MicroBatch, CodeTokensOfTheDemoTokenizerComeInTwoForms) {
   EXPECT_EQ(tokenizer.piece(int(noise.list_end)), ";");
 }
 
+// The tiny test model with a rank-4 LoRA, in eval mode.
+LoadedLlama tiny_lora_model(const test::TinySetup& setup) {
+  ModelOptions m;
+  LoraOptions lora;
+  lora.rank = 4;
+  LoadedLlama l = load_llama(setup.model_dir, m, &lora);
+  l.model->eval();
+  return l;
+}
+
 // key_list_weight w: the targets of a keys_first answer's list, its ';' included, count w
 // times — the summed loss is the plain one plus (w - 1) times their cross-entropy, worked
 // out here from the full logits; answers without a ';' are not weighted.
 TEST(SummedTokenLoss, KeyListTargetsCountKeyListWeightTimes) {
   test::TempDir tmp;
   test::TinySetup setup = test::make_tiny_setup(tmp.path());
-  ModelOptions m;
-  LoraOptions lora;
-  lora.rank = 4;
-  LoadedLlama l = load_llama(setup.model_dir, m, &lora);
-  l.model->eval();
+  LoadedLlama l = tiny_lora_model(setup);
   // [1 5 | 20 21 9 22 23 2] (list 20 21, ';' = 9) and [1 6 7 | 24 25 2] (no list).
   InstructionSplit s;
   s.tokens = {1, 5, 20, 21, 9, 22, 23, 2, 1, 6, 7, 24, 25, 2};
@@ -230,11 +236,7 @@ TEST(SummedTokenLoss, KeyListTargetsCountKeyListWeightTimes) {
 TEST(SummedTokenLoss, EqualsCrossEntropyOfTheFullLogits) {
   test::TempDir tmp;
   test::TinySetup setup = test::make_tiny_setup(tmp.path());
-  ModelOptions m;
-  LoraOptions lora;
-  lora.rank = 4;
-  LoadedLlama l = load_llama(setup.model_dir, m, &lora);
-  l.model->eval();
+  LoadedLlama l = tiny_lora_model(setup);
   InstructionsFile f = read_instructions(setup.instructions);
   const InstructionSplit& train = f.splits.at("train");
   MicroBatch mb = make_micro_batch(train, {0, 1, 2}, 512, LossOn::Response, torch::kCPU);
