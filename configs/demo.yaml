@@ -84,7 +84,7 @@ lora:                        # every projection of the small base
 
 finetune:
   ranks: 2                   # pipeline run re-launches finetune under mpirun -np 2
-  steps: 1600
+  steps: 3200               # key codes in >= 90% of answers on 3 seeds (1,600: 86-94%; docs/method.md#key-conditions-on-the-demo)
   global_batch: 16
   micro_batch: 8
   warmup_steps: 60
