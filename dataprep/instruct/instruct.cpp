@@ -24,11 +24,7 @@ TokenizerTrainOptions demo_tokenizer_options(const InstructOptions& o, int64_t c
   t.vocab_size = o.tokenizer_vocab_size;
   // Every code of a list one token: "c" where a list starts, ",c" after a code, so a
   // copied list is a copied token sequence (docs/method.md#demo-tokenizer).
-  if (o.tokenizer_code_pieces)
-    for (int64_t c = 0; c < codebook_size; ++c) {
-      t.whole_pieces.push_back(std::to_string(c));
-      t.whole_pieces.push_back("," + std::to_string(c));
-    }
+  if (o.tokenizer_code_pieces) t.whole_pieces = code_pieces(codebook_size);
   // keys_first answers separate their runs with ';', which the captions may never show.
   if (AnswerLayouts(o).any_keys_first()) t.whole_pieces.push_back(";");
   return t;

@@ -2,6 +2,7 @@
 // SentencePiece tokenizer wrapper (the base model's tokenizer.model). BOS/EOS/pad ids
 // come from the model; LLaMA's has no pad id (pad_id() == -1).
 #include <memory>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct TokenizerTrainOptions {
   bool byte_fallback = true;
   std::vector<std::string> whole_pieces;  // always one piece each (user-defined symbols); may hold ','
 };
+// The whole pieces that make every code of a list one token: "c" (where a list starts)
+// and ",c" (after a code) for c in [0, codebook_size) (docs/method.md#demo-tokenizer).
+std::vector<std::string> code_pieces(int64_t codebook_size);
 // Trains a SentencePiece BPE model on `sentences` and writes `<model_prefix>.model`
 // atomically. Ids: 0 <unk>, 1 <s>, 2 </s> (LLaMA's convention).
 void train_tokenizer(const std::vector<std::string>& sentences, const std::string& model_prefix,

@@ -60,6 +60,15 @@ std::unordered_map<std::string, std::string> trainer_args(const TokenizerTrainOp
 
 }  // namespace
 
+std::vector<std::string> code_pieces(int64_t codebook_size) {
+  std::vector<std::string> pieces;
+  for (int64_t c = 0; c < codebook_size; ++c) {
+    pieces.push_back(std::to_string(c));
+    pieces.push_back("," + std::to_string(c));
+  }
+  return pieces;
+}
+
 void train_tokenizer(const std::vector<std::string>& sentences, const std::string& model_prefix,
                      const TokenizerTrainOptions& options) {
   const std::string path = model_prefix + ".model";

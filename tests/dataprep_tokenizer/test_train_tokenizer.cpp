@@ -84,10 +84,7 @@ TEST(TrainTokenizer, VocabTooSmallForByteFallbackIsBadInput) {
 TEST(TrainTokenizer, WholePiecesMayHoldCommas) {
   test::TempDir dir;
   TokenizerTrainOptions o;
-  for (int c = 0; c < 512; ++c) {
-    o.whole_pieces.push_back(std::to_string(c));
-    o.whole_pieces.push_back("," + std::to_string(c));
-  }
+  o.whole_pieces = code_pieces(512);
   o.vocab_size = 1400;
   std::vector<std::string> sentences = corpus();
   sentences.push_back("a person walks, then turns, and stops.");

@@ -77,6 +77,10 @@ TEST(Config, AnswerLayoutsAndAnswerNoiseNameTheirKeys) {
   EXPECT_NE(e.find("finetune.answer_noise"), std::string::npos) << e;
   e = error_of("finetune:\n  answer_noise: -0.1\n");
   EXPECT_NE(e.find("finetune.answer_noise"), std::string::npos) << e;
+  e = error_of("finetune:\n  key_list_weight: 0\n");
+  EXPECT_NE(e.find("finetune.key_list_weight"), std::string::npos) << e;
+  e = error_of("finetune:\n  key_list_weight: 2.5\n");
+  EXPECT_NE(e.find("finetune.key_list_weight"), std::string::npos) << e;
 }
 
 // The launch keys of the stages that run on several ranks: a count below 1 is refused

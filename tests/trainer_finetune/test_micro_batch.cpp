@@ -167,10 +167,7 @@ TEST(MicroBatch, CodeTokensOfTheLlamaTokenizerAreItsDigits) {
 TEST(MicroBatch, CodeTokensOfTheDemoTokenizerComeInTwoForms) {
   test::TempDir dir;
   TokenizerTrainOptions o;
-  for (int c = 0; c < 64; ++c) {
-    o.whole_pieces.push_back(std::to_string(c));
-    o.whole_pieces.push_back("," + std::to_string(c));
-  }
+  o.whole_pieces = code_pieces(64);
   o.whole_pieces.push_back(";");
   o.vocab_size = 500;
   std::vector<std::string> text;

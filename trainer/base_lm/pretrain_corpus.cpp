@@ -9,6 +9,12 @@ namespace mg {
 
 namespace {
 constexpr uint64_t kDocumentStream = 41;
+
+std::string code_list(const std::vector<int64_t>& codes) {
+  std::string list;
+  for (int64_t code : codes) list += (list.empty() ? "" : ",") + std::to_string(code);
+  return list;
+}
 constexpr uint64_t kHeldOutCopyStream = 42;
 constexpr uint64_t kCopyStream = 43;
 }
@@ -23,18 +29,10 @@ PretrainCorpus::PretrainCorpus(const MotionsFile& m, const CodesFile& c, const s
   auto it = c.splits.find("train");
   if (it != c.splits.end())
     for (int32_t s : it->second) {
-      std::string list;
-      std::vector<int64_t> seq;
-      for (int64_t k = c.offsets[size_t(s)]; k < c.offsets[size_t(s) + 1]; ++k) {
-        list += (list.empty() ? "" : ",") + std::to_string(c.codes[size_t(k)]);
-        seq.push_back(c.codes[size_t(k)]);
-      }
-      if (!list.empty()) {
-        code_lists_.push_back(std::move(list));
-        code_seqs_.push_back(std::move(seq));
-      }
+      std::vector<int64_t> seq(c.codes.begin() + c.offsets[size_t(s)], c.codes.begin() + c.offsets[size_t(s) + 1]);
+      if (!seq.empty()) code_seqs_.push_back(std::move(seq));
     }
-  if (captions_.empty() || code_lists_.empty())
+  if (captions_.empty() || code_seqs_.empty())
     throw bad_input("the train split has no captions or no code lists to pretrain on").file(source)
         .field("base_lm.pretrain_steps");
 }
@@ -55,9 +53,9 @@ std::string PretrainCorpus::document(int64_t index) const {
       return doc;
     }
     case 1:
-      return code_lists_[rng.below(code_lists_.size())];
+      return code_list(code_seqs_[rng.below(code_seqs_.size())]);
     case 2: {
-      const std::string& list = code_lists_[rng.below(code_lists_.size())];
+      const std::string list = code_list(code_seqs_[rng.below(code_seqs_.size())]);
       return list + "\n" + list;
     }
     default: {

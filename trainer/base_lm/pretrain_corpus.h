@@ -40,8 +40,8 @@ class PretrainCorpus {
 
  private:
   std::string random_copy(SplitMix64& rng, int64_t min_codes, int64_t max_codes) const;
-  std::vector<std::string> captions_, code_lists_;
-  std::vector<std::vector<int64_t>> code_seqs_;  // code_lists_ as numbers
+  std::vector<std::string> captions_;
+  std::vector<std::vector<int64_t>> code_seqs_;  // the train sequences' codes
   int64_t codebook_size_;
   uint64_t seed_;
   double copy_share_;

@@ -51,7 +51,7 @@ void shape_answer(MicroBatch& mb, torch::TensorAccessor<int64_t, 1> tok, const A
           break;
         }
   }
-  if (list_end > answer && list_end < L)  // the list's targets, its ';' included
+  if (list_end > answer)  // the list's targets, its ';' included
     for (int64_t t = answer; t <= list_end; ++t)
       for (int64_t k = 1; k < a.key_list_weight; ++k) {
         mb.repeated.push_back(row_start + t - 1);
