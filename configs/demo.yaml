@@ -59,8 +59,9 @@ instruct:
   tasks: [t2m, init, last, key]
   reversed_tasks: [last]     # last answers run from the last code back: the small model then
                              # copies the condition first, as for init (docs/method.md#answer-layouts)
-  key_answer: keys_first     # key answers list the keys first: placing them is then copying the
-                             # prompt's list, which the pretrained base does (docs/method.md#answer-layouts)
+  key_answer: keys_then_motion  # key answers list the keys (copying the prompt's list, which the
+                             # pretrained base does), then the motion with each key written where
+                             # it falls, after a ';' (docs/method.md#answer-layouts)
   captions: one_per_task
 
 base_lm:

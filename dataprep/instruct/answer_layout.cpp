@@ -13,22 +13,25 @@ const char* layout_name(AnswerLayout layout) {
     case AnswerLayout::Time: return "time";
     case AnswerLayout::Reversed: return "reversed";
     case AnswerLayout::KeysFirst: return "keys_first";
+    case AnswerLayout::KeysThenMotion: return "keys_then_motion";
   }
   return "time";
 }
 
 AnswerLayouts::AnswerLayouts(const InstructOptions& o)
-    : reversed_(parse_reversed_tasks(o.reversed_tasks)), keys_first_(o.key_answer == "keys_first") {
-  if (o.key_answer != "in_place" && o.key_answer != "keys_first")
+    : reversed_(parse_reversed_tasks(o.reversed_tasks)) {
+  if (o.key_answer == "keys_first") key_ = AnswerLayout::KeysFirst;
+  else if (o.key_answer == "keys_then_motion") key_ = AnswerLayout::KeysThenMotion;
+  else if (o.key_answer != "in_place")
     throw bad_input("unknown key answer layout '" + o.key_answer + "'").field("instruct.key_answer")
-        .hint("in_place | keys_first");
-  if (keys_first_ && std::find(reversed_.begin(), reversed_.end(), TaskKind::Key) != reversed_.end())
-    throw bad_input("the key task can not be both reversed and keys_first").field("instruct.reversed_tasks")
+        .hint("in_place | keys_first | keys_then_motion");
+  if (any_key_list() && std::find(reversed_.begin(), reversed_.end(), TaskKind::Key) != reversed_.end())
+    throw bad_input("the key task can not be both reversed and " + o.key_answer).field("instruct.reversed_tasks")
         .hint("drop key from instruct.reversed_tasks or set instruct.key_answer: in_place");
 }
 
 AnswerLayout AnswerLayouts::of(TaskKind task) const {
-  if (task == TaskKind::Key && keys_first_) return AnswerLayout::KeysFirst;
+  if (task == TaskKind::Key && any_key_list()) return key_;
   if (std::find(reversed_.begin(), reversed_.end(), task) != reversed_.end()) return AnswerLayout::Reversed;
   return AnswerLayout::Time;
 }
@@ -43,8 +46,9 @@ std::string format_answer(const int16_t* codes, size_t count, AnswerLayout layou
       std::reverse(order.begin(), order.end());
       return format_codes(order);
     }
-    case AnswerLayout::KeysFirst: {
-      if (keys.empty()) throw internal_error("format_answer: keys_first without keys");
+    case AnswerLayout::KeysFirst:
+    case AnswerLayout::KeysThenMotion: {
+      if (keys.empty()) throw internal_error("format_answer: a key list without keys");
       std::vector<int16_t> listed;
       for (size_t i = 0; i < keys.size(); ++i) {
         if (keys[i] >= count || (i && keys[i] <= keys[i - 1]))
@@ -52,6 +56,14 @@ std::string format_answer(const int16_t* codes, size_t count, AnswerLayout layou
         listed.push_back(codes[keys[i]]);
       }
       std::string s = format_codes(listed);
+      if (layout == AnswerLayout::KeysThenMotion) {
+        size_t begin = 0;
+        for (size_t key : keys) {
+          s += ';' + format_codes(codes + begin, key - begin);
+          begin = key;
+        }
+        return s + ';' + format_codes(codes + begin, count - begin);
+      }
       size_t begin = 0;
       for (size_t i = 0; i <= keys.size(); ++i) {
         const size_t end = i < keys.size() ? keys[i] : count;

@@ -10,6 +10,11 @@
 //               between k_j and k_{j+1}, s_K those after k_K (a run may be empty); the
 //               motion is s_0,k_1,s_1,...,k_K,s_K. The model copies its condition first,
 //               as for init, and places each key by where it ends a run.
+//   keys_then_motion  (instruct.key_answer: keys_then_motion) the key codes, then the
+//               motion in time order with a ';' in place of the comma before each key:
+//               k_1,...,k_K;s_0;k_1,s_1;...;k_K,s_K. As keys_first, but each run after
+//               the first opens with its key written out, so the codes that follow a key
+//               are generated from it (decoding writes the key there: code_grammar.h).
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -20,27 +25,29 @@
 
 namespace mg {
 
-enum class AnswerLayout { Time, Reversed, KeysFirst };
+enum class AnswerLayout { Time, Reversed, KeysFirst, KeysThenMotion };
 
-// "time" | "reversed" | "keys_first" (sample.json's answer_order).
+// "time" | "reversed" | "keys_first" | "keys_then_motion" (sample.json's answer_order).
 const char* layout_name(AnswerLayout layout);
 
 // The layout of each task, from instruct.reversed_tasks and instruct.key_answer;
 // mg::Error naming the field for an unknown task or a key task both reversed and
-// keys_first.
+// keys_first or keys_then_motion.
 class AnswerLayouts {
  public:
   AnswerLayouts() = default;
   explicit AnswerLayouts(const InstructOptions& options);
   AnswerLayout of(TaskKind task) const;
-  bool any_keys_first() const { return keys_first_; }
+  // Whether the key answers list their keys first (keys_first, keys_then_motion): their
+  // ';' must be a piece of the tokenizer.
+  bool any_key_list() const { return key_ != AnswerLayout::Time; }
 
  private:
   std::vector<TaskKind> reversed_;
-  bool keys_first_ = false;
+  AnswerLayout key_ = AnswerLayout::Time;  // the key task's, unless reversed
 };
 
-// The answer text of codes[0..count) in `layout`. `keys` (KeysFirst only): the sorted
+// The answer text of codes[0..count) in `layout`. `keys` (the key-list layouts): the sorted
 // positions of the condition codes in the sequence.
 std::string format_answer(const int16_t* codes, size_t count, AnswerLayout layout,
                           const std::vector<size_t>& keys = {});

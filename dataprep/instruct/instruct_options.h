@@ -35,7 +35,8 @@ struct InstructOptions {
   std::vector<std::string> reversed_tasks;
   // How a key answer lists its codes (docs/method.md#answer-layouts): in_place (the
   // reference: the motion in time order, the keys where they fall) | keys_first (ours:
-  // the key codes first, then the runs of codes around them, separated by ';').
+  // the key codes first, then the runs of codes around them, separated by ';') |
+  // keys_then_motion (ours: the key codes first, then the motion with a ';' before each key).
   std::string key_answer = "in_place";
   // Groups written. test is for evaluation prompts only (the reference never trains on
   // it); codes.h5 must hold every listed split, and none may come out empty.

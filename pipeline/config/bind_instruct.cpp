@@ -14,7 +14,7 @@ void bind(Binder& b, InstructOptions& o) {
   b.field("tokenizer_code_pieces", o.tokenizer_code_pieces);
   b.field("tasks", o.tasks);
   b.field("reversed_tasks", o.reversed_tasks);
-  b.field("key_answer", o.key_answer).one_of({"in_place", "keys_first"});
+  b.field("key_answer", o.key_answer).one_of({"in_place", "keys_first", "keys_then_motion"});
   b.field("splits", o.splits);
   b.field("captions", o.captions).one_of({"one", "one_per_task", "all"});
   b.field("spans", o.spans).one_of({"honour", "ignore"});

@@ -10,7 +10,7 @@ std::string tokenizer_source(const Config& c) {
 BaseLmInputs inputs_of(const Config& c) {
   return {tokenizer_source(c), c.in_work_dir(c.base_lm.motions.empty() ? c.data.output : c.base_lm.motions),
           c.in_work_dir(c.base_lm.codes.empty() ? c.tokenize.output : c.base_lm.codes),
-          AnswerLayouts(c.instruct).any_keys_first()};
+          AnswerLayouts(c.instruct).any_key_list()};
 }
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include "core/file_digest_cache.h"
 #include "core/input_hash.h"
 #include "core/log.h"
+#include "dataprep/instruct/answer_layout.h"
 #include "pipeline/stages/finetune_check.h"
 #include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
@@ -67,6 +68,7 @@ FinetuneJob make_job(const Config& c, const StageArgs& args) {
   job.device = c.run.device;
   job.threads = c.run.threads;
   job.seed = c.run.seed;
+  job.clean_run_keys = AnswerLayouts(c.instruct).of(TaskKind::Key) == AnswerLayout::KeysThenMotion;
   job.config_yaml = dump_config(c);
   job.fingerprint = result_fingerprint(c, job.instructions_path);
   job.check = make_generation_check(c);

@@ -77,6 +77,20 @@ TEST(PromptTemplate, KeysFirstAnswer) {
             "315;;91,406,0,511,7");
 }
 
+// instruct.key_answer: keys_then_motion — the keys, then the motion in time order with a
+// ';' in place of the comma before each key (run 0 empty when the motion opens with one).
+TEST(PromptTemplate, KeysThenMotionAnswer) {
+  const std::vector<int16_t> keys = {91, 406, 7};
+  const RenderedExample in_place = render_example(TaskKind::Key, "a person walks forward.", keys, kCodes.data(), kCodes.size());
+  const RenderedExample led = render_example(TaskKind::Key, "a person walks forward.", keys, kCodes.data(),
+                                             kCodes.size(), AnswerLayout::KeysThenMotion, {1, 2, 5});
+  EXPECT_EQ(led.prompt, in_place.prompt);
+  EXPECT_EQ(led.answer, "91,406,7;315;91;406,0,511;7");
+  EXPECT_EQ(render_example(TaskKind::Key, "a", {315}, kCodes.data(), kCodes.size(), AnswerLayout::KeysThenMotion, {0})
+                .answer,
+            "315;;315,91,406,0,511,7");
+}
+
 TEST(PromptTemplate, KeyTokens) {
   EXPECT_EQ(text_of(TaskKind::Key, {315, 91, 406}),
             kHead +

@@ -93,11 +93,12 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
                                   "), FID " + std::to_string(text_fid) + " (random " + std::to_string(random_fid) + ")");
   EXPECT_GE(text_top3, 0.5 * real_top3);
   EXPECT_LE(text_fid, random_fid / 3);
-  // Conditions: every task is measured and every answer parses. The initial and the last
-  // pose are honoured (reproduced, most of the gap to the VQ floor closed, Recon below
-  // text-only). The key codes are reproduced in most answers, a share that answers ignoring
-  // them do not reach (time-order answers, which do not use them: 19%); their Recon is
-  // not asserted: it sits at the text-only answers' (README, "What this shows").
+  // Conditions: every task is measured, every answer parses, and Recon with the condition
+  // is below text-only. The initial and the last pose are honoured (reproduced, most of the
+  // gap to the VQ floor closed). The key codes are reproduced in most answers, a share that
+  // answers ignoring them do not reach (time-order answers, which do not use them: 19%),
+  // and close a fifth of the gap at least (40-48% measured on three seeds, the target of
+  // 50% not reached: README, "What this shows").
   std::set<std::string> tasks;
   for (const Json& t : report.at("pose_consistency").as_array()) {
     const std::string task = t.at("task").as_string();
@@ -111,12 +112,13 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
     EXPECT_TRUE(std::isfinite(cond) && std::isfinite(text) && std::isfinite(reproduced)) << task;
     EXPECT_EQ(t.at("parse_failures").as_int(), 0) << task;
     EXPECT_EQ(t.at("parse_failures_text_only").as_int(), 0) << task;
+    EXPECT_LT(cond, text) << task;
     if (task == "init" || task == "last") {
-      EXPECT_LT(cond, text) << task;
       EXPECT_GE(reproduced, 0.9) << task;
       EXPECT_GE(gap, 0.5) << task;
     } else {
       EXPECT_GE(reproduced, 0.75) << task;
+      EXPECT_GE(gap, 0.2) << task;
     }
   }
   EXPECT_EQ(tasks, (std::set<std::string>{"init", "last", "key"}));

@@ -145,6 +145,31 @@ TEST(MicroBatch, AnswerNoiseKeepsFormsAndTheKeyList) {
   EXPECT_GT(list_changed, 0);
 }
 
+// clean_run_keys (keys_then_motion answers): the bare code that opens a later run — its
+// key, after the second ';' — stays clean; the run's other codes and run 0 are noised.
+TEST(MicroBatch, AnswerNoiseKeepsTheKeysThatOpenRuns) {
+  // 40 copies of [1 10 | 20 41 9 22 40 9 20 42 2]: the list "20 ,41", run 0 "22 ,40",
+  // run 1 "20 ,42" (its key 20 written out).
+  const InstructionSplit s = repeated_rows({1, 10, 20, 41, 9, 22, 40, 9, 20, 42, 2}, 2, 3, 40);
+  const std::vector<int64_t> all = first_n(40);
+  int key_changed[2] = {0, 0}, run_changed = 0;
+  for (bool clean : {true, false}) {
+    const AnswerTraining noise{0.5, 1, {{20, 21, 22}, {40, 41, 42}}, 9, 3, clean};
+    const MicroBatch noisy = make_micro_batch(s, all, 512, LossOn::Response, torch::kCPU, &noise);
+    for (int64_t b = 0; b < 40; ++b) {
+      const std::vector<int64_t> a = row(noisy.tokens, b);
+      EXPECT_EQ(std::vector<int64_t>(a.begin(), a.begin() + 5), (std::vector<int64_t>{1, 10, 20, 41, 9})) << b;
+      EXPECT_EQ(a[7], 9);
+      EXPECT_TRUE(a[8] >= 20 && a[8] <= 22) << a[8];
+      key_changed[clean] += a[8] != 20;
+      if (clean) run_changed += (a[5] != 22) + (a[6] != 40) + (a[9] != 42);
+    }
+  }
+  EXPECT_EQ(key_changed[1], 0);
+  EXPECT_GT(key_changed[0], 40 / 5);
+  EXPECT_GT(run_changed, 120 / 5);
+}
+
 // The code tokens of LLaMA's tokenizer are its ten digit pieces, one form.
 TEST(MicroBatch, CodeTokensOfTheLlamaTokenizerAreItsDigits) {
   MG_REQUIRE_FIXTURES();

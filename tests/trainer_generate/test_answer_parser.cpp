@@ -93,6 +93,42 @@ TEST(AnswerParser, ReversedAndKeysFirstAnswersComeBackInTimeOrder) {
   EXPECT_FALSE(parse_code_answer("5;1;2", 300).strict_ok);
 }
 
+TEST(AnswerParser, KeysThenMotionAnswersAreTheirRuns) {
+  struct Case {
+    const char* answer;
+    Codes codes;
+  };
+  const Case ok[] = {
+      {"91,206,7;15;91;206,0,11;7", {15, 91, 206, 0, 11, 7}},  // keys 1, 2 and 5 of the motion
+      {"5;;5", {5}},
+      {"5;1,2;5,3", {1, 2, 5, 3}},
+      {" 4,4;;4;4 \n", {4, 4}},
+  };
+  for (const Case& c : ok) {
+    auto r = parse_code_answer(c.answer, 300, AnswerLayout::KeysThenMotion);
+    EXPECT_TRUE(r.strict_ok) << c.answer << ": " << r.error;
+    EXPECT_EQ(r.codes, c.codes) << c.answer;
+  }
+  struct Bad {
+    const char* answer;
+    const char* reason;
+    Codes lenient;  // the runs as written
+  };
+  const Bad bad[] = {
+      {"5;1", "1 keys need 2 runs after them, found 1", {1}},
+      {"5;1;3", "run 1 does not open with key 5", {1, 3}},
+      {"5;1;", "run 1 does not open with key 5", {1}},
+      {"5,6;;5;7", "run 2 does not open with key 6", {5, 7}},
+      {"5;1;5,", "run 1: trailing comma", {1, 5}},
+  };
+  for (const Bad& c : bad) {
+    auto r = parse_code_answer(c.answer, 300, AnswerLayout::KeysThenMotion);
+    EXPECT_FALSE(r.strict_ok) << c.answer;
+    EXPECT_NE(r.error.find(c.reason), std::string::npos) << c.answer << " -> " << r.error;
+    EXPECT_EQ(r.codes, c.lenient) << c.answer;
+  }
+}
+
 TEST(AnswerParser, CodeListForConditionsIsStrictAndNamesTheField) {
   EXPECT_EQ(parse_code_list("12,40,299", 300, "--codes"), (Codes{12, 40, 299}));
   EXPECT_EQ(parse_code_list(" 7 ", 300, "--codes"), (Codes{7}));

@@ -3,7 +3,8 @@
 // state of random walks against an independent string-level rule: a text is a valid
 // prefix iff its comma-separated parts are numbers without leading zeros, < codebook,
 // at most max_codes of them, only the last one possibly empty or unfinished. The same
-// for keys_first answers ("k1,..,kK;s0;..;sK"), with a rule of their own.
+// for keys_first answers ("k1,..,kK;s0;..;sK") and keys_then_motion ones (each run
+// after the first opening with its key), with rules of their own.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -91,6 +92,28 @@ TEST_F(LlamaGrammar, KeysFirstAllowedSetsByHand) {
   EXPECT_EQ(at("1,2;3;;"), (Pieces{eos}));
   // A plain answer never takes ';'.
   EXPECT_EQ(allowed_pieces(*tok_, g, feed(*tok_, g, "1")), with(digits_upto('5'), {",", eos.c_str()}));
+}
+
+TEST_F(LlamaGrammar, KeysThenMotionAllowedSetsByHand) {
+  CodeGrammar g(*tok_, 16, 3);  // codes 0..15, the motion at most 3 of them
+  const CodeGrammar::State start = CodeGrammar::start(AnswerLayout::KeysThenMotion);
+  auto at = [&](const std::string& text) { return allowed_pieces(*tok_, g, feed(*tok_, g, text, start)); };
+  const std::string eos = tok_->piece(tok_->eos_id());
+  EXPECT_EQ(at("12"), (Pieces{",", ";", ";;"}));                        // ";;": run 0 empty
+  EXPECT_EQ(at("12;"), with(digits_upto('9'), {";"}));                  // run 0 empty or a code
+  EXPECT_EQ(at("12;;"), (Pieces{"1"}));                                 // run 1 opens with key 12
+  EXPECT_EQ(at("12;;1"), (Pieces{"2"}));                                // its digits only
+  EXPECT_EQ(at("12;;12"), (Pieces{",", eos}));                          // not 120.., and no ';' left
+  EXPECT_EQ(at("12;3,"), digits_upto('9'));
+  EXPECT_EQ(at("12;3,4"), (Pieces{";"}));                               // room kept for the key: no comma
+  EXPECT_EQ(at("12;3,4;12"), (Pieces{eos}));                            // 3 codes in the motion
+  EXPECT_EQ(at("1,2;"), with(digits_upto('9'), {";"}));                 // ";;" would leave run 1 empty
+  EXPECT_EQ(at("1,2;5"), (Pieces{";"}));                                // 5 then keys 1, 2: full
+  EXPECT_EQ(at("1,2;5;"), (Pieces{"1"}));
+  EXPECT_EQ(at("1,2;5;1"), (Pieces{";"}));                              // key 1, not 10..15; key 2's room
+  EXPECT_EQ(at("1,2;5;1;"), (Pieces{"2"}));
+  EXPECT_EQ(at("1,2;5;1;2"), (Pieces{eos}));
+  EXPECT_EQ(at("1,2;;1"), (Pieces{",", ";"}));                          // key 1 complete, not 10..15
 }
 
 TEST_F(LlamaGrammar, AllowedSetsByHand) {
@@ -297,6 +320,94 @@ TEST(BpeGrammar, KeysFirstPiecesFollowTheirStringRule) {
   walk_against_rule(tok, g, CodeGrammar::start(AnswerLayout::KeysFirst), "0123456789,;",
                     [&](const std::string& t) { return keys_first_prefix(t, codebook, max_codes); },
                     [&](const std::string& t) { return keys_first_complete(t, codebook, max_codes); });
+}
+
+// keys_then_motion: as keys_first, but a run after the first is empty only while just
+// opened, its first number is (a prefix of, while unfinished) its key, and max_codes
+// counts the runs' numbers and a key for each run not yet complete, not the list.
+bool keys_then_motion_prefix(const std::string& s, int64_t codebook, int64_t max_codes) {
+  std::vector<std::string> fields(1);
+  for (char c : s) {
+    if (c == ';') fields.emplace_back();
+    else fields.back() += c;
+  }
+  if (fields.size() == 1) return valid_prefix(s, codebook, max_codes);
+  const std::string& list = fields[0];
+  if (list.empty() || list.back() == ',') return false;
+  std::vector<std::string> keys(1);
+  for (char c : list) {
+    if (c == ',') keys.emplace_back();
+    else keys.back() += c;
+  }
+  const int64_t K = int64_t(keys.size());
+  if (K > max_codes || !valid_prefix(list, codebook, K)) return false;
+  const int64_t runs = int64_t(fields.size()) - 1;
+  if (runs > K + 1) return false;
+  int64_t numbers = K + 1 - runs;  // the keys of the runs not yet opened
+  for (size_t f = 1; f < fields.size(); ++f) {
+    const std::string& t = fields[f];
+    const bool last = f + 1 == fields.size();
+    if (t.empty()) {
+      if (f >= 2 && !last) return false;
+      numbers += f >= 2;  // a run just opened holds its key to come
+      continue;
+    }
+    if (!last && t.back() == ',') return false;
+    const int64_t parts = 1 + int64_t(std::count(t.begin(), t.end(), ','));
+    if (!valid_prefix(t, codebook, parts)) return false;
+    numbers += parts;
+    if (f >= 2) {
+      const std::string first = t.substr(0, t.find(','));
+      const std::string& key = keys[f - 2];
+      const bool finished = !last || t.find(',') != std::string::npos;
+      if (finished ? first != key : key.compare(0, first.size(), first) != 0) return false;
+    }
+  }
+  return numbers <= max_codes;
+}
+
+bool keys_then_motion_complete(const std::string& s, int64_t codebook, int64_t max_codes) {
+  if (!keys_then_motion_prefix(s, codebook, max_codes) || s.empty() || s.back() == ',') return false;
+  const std::string list = s.substr(0, s.find(';'));
+  const int64_t K = 1 + int64_t(std::count(list.begin(), list.end(), ','));
+  if (int64_t(std::count(s.begin(), s.end(), ';')) != K + 1) return false;
+  const std::string last_run = s.substr(s.rfind(';') + 1);
+  const std::string last_key = list.substr(list.rfind(',') == std::string::npos ? 0 : list.rfind(',') + 1);
+  return last_run.substr(0, last_run.find(',')) == last_key;
+}
+
+TEST(BpeGrammar, KeysThenMotionPiecesFollowTheirStringRule) {
+  test::TempDir dir;
+  // keys_then_motion answers, digits not split: BPE learns pieces across ',' and ';'.
+  std::vector<std::string> corpus;
+  std::mt19937 rng(7);
+  for (int i = 0; i < 400; ++i) {
+    const int keys = 1 + int(rng() % 3);
+    std::vector<int> key_codes;
+    std::string line;
+    for (int k = 0; k < keys; ++k) {
+      key_codes.push_back(int(rng() % 40));
+      line += (k ? "," : "") + std::to_string(key_codes.back());
+    }
+    for (int r = 0; r <= keys; ++r) {
+      line += ";";
+      if (r) line += std::to_string(key_codes[size_t(r - 1)]);
+      const int n = int(rng() % 3);
+      for (int k = 0; k < n; ++k) line += (k || r ? "," : "") + std::to_string(rng() % 40 + 100 * (k % 2));
+    }
+    corpus.push_back(line);
+  }
+  const Tokenizer tok = train_whole_number_bpe(corpus, dir / "led", 140);
+  const int64_t codebook = 130, max_codes = 6;
+  CodeGrammar g(tok, codebook, max_codes);
+  ASSERT_TRUE(g.can_spell_keys_first());
+  size_t mixed = 0;
+  for (const auto& c : g.candidates()) mixed += c.second.size() > 1 && c.second.find(';') != std::string::npos;
+  ASSERT_GE(mixed, 3u) << "the BPE learnt too few pieces holding ';' to test";
+
+  walk_against_rule(tok, g, CodeGrammar::start(AnswerLayout::KeysThenMotion), "0123456789,;",
+                    [&](const std::string& t) { return keys_then_motion_prefix(t, codebook, max_codes); },
+                    [&](const std::string& t) { return keys_then_motion_complete(t, codebook, max_codes); });
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 //   repeat    a code list, a line break, and the same list again (text that repeats
 //             itself, which is where language models learn to copy from the context)
 //   runs      (with `runs`) a code list cut into 2 to 6 runs by ';' at random points,
-//             runs possibly empty: keys_first answers separate their runs so, and a
+//             runs possibly empty: key-list answers separate their runs so, and a
 //             piece the base never saw keeps a head row LoRA hardly raises
 //   copy      3 to 12 uniformly random codes, a line break, the same codes again: only
 //             copying by content predicts the second half, which is what a key

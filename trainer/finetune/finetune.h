@@ -45,6 +45,7 @@ struct FinetuneJob {
   std::string device = "cpu";     // cpu | cuda (rank r uses its node-local GPU)
   int threads = 0;                // intra-op threads per rank; 0 = cores / ranks per node
   int64_t seed = 0;
+  bool clean_run_keys = false;    // the key answers are keys_then_motion (AnswerTraining)
   std::string config_yaml;        // the resolved config, saved as config.yaml
   // The settings that decide the result, one "key: value" line each: a resume refuses a
   // checkpoint whose fingerprint differs (unless options.allow_resume_mismatch). The

@@ -38,8 +38,9 @@ struct FinetuneOptions {
   // teacher-forced prefix is then not always right, so the text and the pose condition
   // weigh more. 0 = off (the reference).
   double answer_noise = 0.0;
-  // Each target of a keys_first answer's key list (its ';' included) counts this many
-  // times in the loss (docs/method.md#key-list-weight). 1 = plain.
+  // Each target of a key answer's key list (keys_first, keys_then_motion; its ';'
+  // included) counts this many times in the loss (docs/method.md#key-list-weight).
+  // 1 = plain.
   int64_t key_list_weight = 1;
 
   // Optimizer and schedule.

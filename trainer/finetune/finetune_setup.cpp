@@ -65,7 +65,7 @@ FinetuneInputs load_finetune_inputs(const FinetuneJob& job, int world_size) {
   const LlamaConfig config = read_llama_config(job.model_dir);
   check_tokenizer(job, read_instructions_header(job.instructions_path), config);
   if (o.answer_noise > 0 || o.key_list_weight > 1)
-    in.answers = answer_training(job.tokenizer_path, o.answer_noise, o.key_list_weight);
+    in.answers = answer_training(job.tokenizer_path, o.answer_noise, o.key_list_weight, job.clean_run_keys);
   in.data = read_instructions(job.instructions_path);
   check_token_ids(nonempty_split(in.data, o.train_split, job.instructions_path, "finetune.train_split"),
                   config.vocab_size, job.instructions_path, o.train_split);

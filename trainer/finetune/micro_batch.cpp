@@ -9,7 +9,8 @@
 
 namespace mg {
 
-AnswerTraining answer_training(const std::string& tokenizer_path, double noise, int64_t key_list_weight) {
+AnswerTraining answer_training(const std::string& tokenizer_path, double noise, int64_t key_list_weight,
+                               bool clean_run_keys) {
   const Tokenizer tokenizer(tokenizer_path);
   const auto digits = [](const std::string& p, size_t from) {
     return p.size() > from && std::all_of(p.begin() + long(from), p.end(), [](char c) { return c >= '0' && c <= '9'; });
@@ -17,6 +18,7 @@ AnswerTraining answer_training(const std::string& tokenizer_path, double noise, 
   AnswerTraining a;
   a.noise = noise;
   a.key_list_weight = key_list_weight;
+  a.clean_run_keys = clean_run_keys;
   a.forms.resize(2);
   for (int id = 0; id < tokenizer.vocab_size(); ++id) {
     const std::string p = tokenizer.piece(id);
@@ -44,12 +46,22 @@ void shape_answer(MicroBatch& mb, torch::TensorAccessor<int64_t, 1> tok, const A
   }
   if (a.noise > 0) {
     SplitMix64 rng(a.seed, {example});
-    for (int64_t t = list_end; t + 1 < L; ++t)
+    bool run_key = false;  // inside the digits that open a later run (clean_run_keys)
+    for (int64_t t = list_end; t + 1 < L; ++t) {
+      if (a.clean_run_keys) {
+        if (src[t] == a.list_end) {
+          run_key = t > list_end;
+          continue;
+        }
+        if (run_key && std::binary_search(a.forms[0].begin(), a.forms[0].end(), int64_t(src[t]))) continue;
+        run_key = false;
+      }
       for (const std::vector<int64_t>& form : a.forms)
         if (std::binary_search(form.begin(), form.end(), int64_t(src[t]))) {
           if (rng.uniform(0, 1) < a.noise) tok[t] = form[size_t(rng.below(form.size()))];
           break;
         }
+    }
   }
   if (list_end > answer)  // the list's targets, its ';' included
     for (int64_t t = answer; t <= list_end; ++t)

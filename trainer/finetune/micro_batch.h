@@ -36,9 +36,12 @@ struct MicroBatch {
 //   code token becomes, with this probability, a code token of the same form drawn
 //   uniformly (a bare code for a bare one, a comma-led one for a comma-led one, so the
 //   noisy answer still reads as a code list); the targets keep the true tokens. A
-//   keys_first answer's key list — its tokens before `list_end` — stays clean: it is the
+//   key-list answer's key list — its tokens before `list_end` — stays clean: it is the
 //   prompt's condition copied, not motion the model continues, and a corrupted key
-//   teaches the model to guess the next key instead of reading it. Example i's draws
+//   teaches the model to guess the next key instead of reading it. With `clean_run_keys`
+//   (keys_then_motion answers) the digits that open each later run — its key, written
+//   out — stay clean too: decoding always writes them right, and the codes after a key
+//   are to be learnt from the true key. Example i's draws
 //   come from SplitMix64(seed, {i}), so a step's noise is a function of (seed, the step's
 //   examples) and a resumed run replays it.
 // key_list_weight (finetune.key_list_weight): the loss counts each target of a key list,
@@ -50,12 +53,14 @@ struct AnswerTraining {
   std::vector<std::vector<int64_t>> forms;  // code token ids by form, each sorted
   int64_t list_end = -1;                    // the ';' piece, -1 when the tokenizer has none
   uint64_t seed = 0;
+  bool clean_run_keys = false;
 };
 // The code pieces of the tokenizer at `path`, by form: those made only of digits (LLaMA's
 // "0".."9"; the demo's "c"), then those of a comma and digits (the demo's ",c", when its
 // code pieces carry their comma); and its ';' piece. mg::Error naming the field when
 // noise is asked for and the tokenizer has no code piece.
-AnswerTraining answer_training(const std::string& tokenizer_path, double noise, int64_t key_list_weight);
+AnswerTraining answer_training(const std::string& tokenizer_path, double noise, int64_t key_list_weight,
+                               bool clean_run_keys = false);
 
 // Builds the micro-batch of `examples` (indices into `split`), each truncated to
 // max_len tokens, on `device`, with `answers` (noise, weights) when given.

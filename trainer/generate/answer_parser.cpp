@@ -58,18 +58,21 @@ std::vector<std::string> split_fields(const std::string& text) {
   return fields;
 }
 
-// s0,k1,s1,...: key j is placed after run j-1 when that run exists; further runs follow.
-std::vector<int64_t> join_keys_first(const std::vector<int64_t>& keys,
-                                     const std::vector<std::vector<int64_t>>& runs) {
+// The motion of a key-list answer. keys_first: s0,k1,s1,...: key j is placed after run
+// j-1 when that run exists; further runs follow. keys_then_motion: the runs as written
+// (each opens with its key).
+std::vector<int64_t> join_runs(const std::vector<int64_t>& keys, const std::vector<std::vector<int64_t>>& runs,
+                               AnswerLayout layout) {
   std::vector<int64_t> codes;
   for (size_t j = 0; j < runs.size(); ++j) {
-    if (j > 0 && j <= keys.size()) codes.push_back(keys[j - 1]);
+    if (layout == AnswerLayout::KeysFirst && j > 0 && j <= keys.size()) codes.push_back(keys[j - 1]);
     codes.insert(codes.end(), runs[j].begin(), runs[j].end());
   }
   return codes;
 }
 
-std::string strict_keys_first(const std::string& text, int64_t codebook, std::vector<int64_t>& out) {
+std::string strict_key_list(const std::string& text, int64_t codebook, AnswerLayout layout,
+                            std::vector<int64_t>& out) {
   out.clear();
   const std::vector<std::string> fields = split_fields(text);
   std::vector<int64_t> keys;
@@ -78,12 +81,19 @@ std::string strict_keys_first(const std::string& text, int64_t codebook, std::ve
     return std::to_string(keys.size()) + " keys need " + std::to_string(keys.size() + 1) + " runs after them, found " +
            std::to_string(fields.size() - 1);
   std::vector<std::vector<int64_t>> runs(fields.size() - 1);
-  for (size_t j = 1; j < fields.size(); ++j)
+  for (size_t j = 1; j < fields.size(); ++j) {
     if (!fields[j].empty())
       if (std::string e = strict_parse(fields[j], codebook, runs[j - 1]); !e.empty())
         return "run " + std::to_string(j - 1) + ": " + e;
-  out = join_keys_first(keys, runs);
+    if (layout == AnswerLayout::KeysThenMotion && j > 1 && (runs[j - 1].empty() || runs[j - 1][0] != keys[j - 2]))
+      return "run " + std::to_string(j - 1) + " does not open with key " + std::to_string(keys[j - 2]);
+  }
+  out = join_runs(keys, runs, layout);
   return "";
+}
+
+bool key_list_layout(AnswerLayout layout) {
+  return layout == AnswerLayout::KeysFirst || layout == AnswerLayout::KeysThenMotion;
 }
 
 }  // namespace
@@ -92,17 +102,17 @@ ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size,
                                int64_t max_codes) {
   ParsedAnswer r;
   const std::string text = trim(answer);
-  r.error = layout == AnswerLayout::KeysFirst ? strict_keys_first(text, codebook_size, r.codes)
-                                               : strict_parse(text, codebook_size, r.codes);
+  r.error = key_list_layout(layout) ? strict_key_list(text, codebook_size, layout, r.codes)
+                                    : strict_parse(text, codebook_size, r.codes);
   r.strict_ok = r.error.empty();
   if (!r.strict_ok) {
     const std::vector<std::string> fields = split_fields(text);
-    if (layout != AnswerLayout::KeysFirst || fields.size() < 2) {
+    if (!key_list_layout(layout) || fields.size() < 2) {
       r.codes = lenient_parse(text, codebook_size);
     } else {
       std::vector<std::vector<int64_t>> runs;
       for (size_t j = 1; j < fields.size(); ++j) runs.push_back(lenient_parse(fields[j], codebook_size));
-      r.codes = join_keys_first(lenient_parse(fields[0], codebook_size), runs);
+      r.codes = join_runs(lenient_parse(fields[0], codebook_size), runs, layout);
     }
   }
   if (int64_t(r.codes.size()) > max_codes) r.codes.resize(size_t(max_codes));

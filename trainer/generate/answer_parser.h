@@ -2,10 +2,11 @@
 // Reading motion codes out of a model's answer, in time order whatever its layout
 // (dataprep/instruct/answer_layout.h). Strict: the whole answer must be "c1,c2,...,cn"
 // with 0 <= ci < codebook_size (what constrained decoding guarantees); keys_first:
-// "k1,...,kK;s0;...;sK", the keys a non-empty list, each run empty or a list.
+// "k1,...,kK;s0;...;sK", the keys a non-empty list, each run empty or a list;
+// keys_then_motion: the same fields, each run after the first opening with its key.
 // Lenient (the reference evaluation's rule): every maximal digit run, up to the first
-// value >= codebook_size; keys_first reads the ';'-fields so, and places a key only
-// where a ';' marks its place. Unconstrained sampling reports strict failures and falls
+// value >= codebook_size; the key-list layouts read the ';'-fields so, keys_first placing
+// a key only where a ';' marks its place, keys_then_motion joining the runs as written. Unconstrained sampling reports strict failures and falls
 // back to the lenient codes.
 #include <cstdint>
 #include <string>

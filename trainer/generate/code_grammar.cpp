@@ -29,15 +29,28 @@ CodeGrammar::CodeGrammar(const Tokenizer& tok, int64_t codebook_size, int64_t ma
 
 CodeGrammar::State CodeGrammar::start(AnswerLayout layout) {
   State s;
-  s.keys_first = layout == AnswerLayout::KeysFirst;
+  s.keys_first = layout == AnswerLayout::KeysFirst || layout == AnswerLayout::KeysThenMotion;
+  s.led = layout == AnswerLayout::KeysThenMotion;
   return s;
 }
+
+namespace {
+
+// keys_then_motion: the codes the unopened runs need for their keys.
+int64_t reserved(const CodeGrammar::State& s) { return s.led && s.keys >= 0 ? s.keys + 1 - s.runs : 0; }
+
+}  // namespace
 
 bool CodeGrammar::simulate(State& s, const std::string& text) const {
   State t = s;
   for (char c : text) {
+    if ((c == ',' || c == ';') && t.leading) {  // a run's key ends here, complete
+      if (!t.lead.empty()) return false;
+      t.leading = false;
+    }
     if (c == ',') {
-      if (t.value < 0 || t.codes + 1 >= max_codes_) return false;  // room for one more
+      if (t.value < 0 || t.codes + 1 + reserved(t) >= max_codes_) return false;  // room for one more
+      if (t.led && t.keys < 0) t.listed.push_back(t.value);
       ++t.codes;
       t.value = -1;
       t.after_separator = false;
@@ -48,6 +61,10 @@ bool CodeGrammar::simulate(State& s, const std::string& text) const {
       if (t.keys < 0) {  // the key list ends: it holds at least one code
         if (t.value < 0) return false;
         t.keys = ++t.codes;
+        if (t.led) {
+          t.listed.push_back(t.value);
+          t.codes = 0;
+        }
       } else {           // another run: after a code or an empty run, while runs are missing
         if (!(t.value >= 0 || t.after_separator) || t.runs >= t.keys + 1) return false;
         if (t.value >= 0) ++t.codes;
@@ -55,11 +72,19 @@ bool CodeGrammar::simulate(State& s, const std::string& text) const {
       ++t.runs;
       t.value = -1;
       t.after_separator = true;
+      if (t.led && t.runs >= 2) {
+        t.leading = true;
+        t.lead = std::to_string(t.listed[size_t(t.runs - 2)]);
+      }
       continue;
     }
     const int d = c - '0';
     if (t.value == 0) return false;  // no leading zeros
-    if (t.value < 0 && t.codes >= max_codes_) return false;
+    if (t.value < 0 && t.codes + reserved(t) >= max_codes_) return false;
+    if (t.leading) {
+      if (t.lead.empty() || t.lead[0] != c) return false;
+      t.lead.erase(0, 1);
+    }
     const int64_t next = t.value < 0 ? d : t.value * 10 + d;
     if (next >= codebook_size_) return false;
     t.value = next;
@@ -71,8 +96,8 @@ bool CodeGrammar::simulate(State& s, const std::string& text) const {
 
 bool CodeGrammar::may_end(const State& s) const {
   if (!s.keys_first) return s.value >= 0;
-  // After a code, or on an empty last run; never after a comma.
-  return s.keys >= 0 && s.runs == s.keys + 1 && (s.value >= 0 || s.after_separator);
+  // After a code, or on an empty last run; never after a comma or inside a run's key.
+  return s.keys >= 0 && s.runs == s.keys + 1 && (s.value >= 0 || s.after_separator) && s.lead.empty();
 }
 
 std::vector<int64_t> CodeGrammar::allowed(const State& s) const {

@@ -3,7 +3,11 @@
 // "c1,c2,...,cn" then EOS: decimal numbers without leading zeros, each < codebook_size,
 // 1 <= n <= max_codes. A keys_first answer (dataprep/instruct/answer_layout.h) reads
 // "k1,...,kK;s0;...;sK" then EOS: K >= 1 listed codes, then exactly K+1 runs, each
-// empty or a code list, every number counted against max_codes. For every tokenizer
+// empty or a code list, every number counted against max_codes. keys_then_motion reads
+// the same fields, but each run after the first opens with its key: after the j-th
+// ';' of the runs only key j's digits are allowed, so decoding writes the listed key and
+// the model continues the motion from it; max_codes counts the motion's codes (each
+// unopened run keeps room for its key), not the list. For every tokenizer
 // piece made only of digits, commas and ';' the grammar simulates the piece character by
 // character, so any vocabulary works (LLaMA splits digits into single tokens; a BPE with
 // multi-digit pieces is handled too).
@@ -26,13 +30,17 @@ class CodeGrammar {
     int64_t value = -1;   // the number being read (-1: at the start of a number)
     int64_t codes = 0;    // numbers completed
     bool done = false;    // EOS emitted
-    bool keys_first = false;
-    int64_t keys = -1;    // keys_first: codes listed before the first ';' (-1: still listing)
-    int64_t runs = 0;     // keys_first: runs opened by a ';'
-    bool after_separator = false;  // keys_first: the last character was ';'
+    bool keys_first = false;  // a key-list layout (keys_first, keys_then_motion)
+    int64_t keys = -1;    // key lists: codes listed before the first ';' (-1: still listing)
+    int64_t runs = 0;     // key lists: runs opened by a ';'
+    bool after_separator = false;  // key lists: the last character was ';'
+    bool led = false;     // keys_then_motion
+    std::vector<int64_t> listed;   // keys_then_motion: the listed keys
+    bool leading = false;          // keys_then_motion: the number being read is a run's key
+    std::string lead;              // its digits still to come
   };
   static State start(AnswerLayout layout);
-  // Whether the vocabulary can spell a keys_first answer (has a piece holding ';').
+  // Whether the vocabulary can spell a key-list answer (has a piece holding ';').
   bool can_spell_keys_first() const { return has_separator_; }
 
   // Token ids allowed next (EOS included when the answer may end here).

@@ -65,8 +65,8 @@ struct MotionGenerator::Impl {
                       std::to_string(model->config().vocab_size)).file(tokenizer_path(job));
     if (job.opts.constrained) {
       grammar = std::make_unique<CodeGrammar>(tokenizer, job.vqvae.nb_code, job.opts.max_codes);
-      if (job.layouts.any_keys_first() && !grammar->can_spell_keys_first())
-        throw bad_input("the tokenizer has no piece holding ';': keys_first answers can not be spelled")
+      if (job.layouts.any_key_list() && !grammar->can_spell_keys_first())
+        throw bad_input("the tokenizer has no piece holding ';': key-list answers can not be spelled")
             .file(tokenizer_path(job))
             .field("instruct.key_answer");
     }
