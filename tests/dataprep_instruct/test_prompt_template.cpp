@@ -65,27 +65,22 @@ TEST(PromptTemplate, ReversedAnswer) {
 }
 
 // instruct.key_answer: keys_first — the prompt as in place, the answer the keys and then
-// the runs before, between and after them (empty where keys touch or end the motion).
-TEST(PromptTemplate, KeysFirstAnswer) {
+// the runs before, between and after them (empty where keys touch or end the motion);
+// keys_then_motion — the keys, then the motion in time order with a ';' in place of the
+// comma before each key (run 0 empty when the motion opens with one).
+TEST(PromptTemplate, KeyListAnswers) {
   const std::vector<int16_t> keys = {91, 406, 7};
-  const RenderedExample in_place = render_example(TaskKind::Key, "a person walks forward.", keys, kCodes.data(), kCodes.size());
-  const RenderedExample split = render_example(TaskKind::Key, "a person walks forward.", keys, kCodes.data(),
-                                               kCodes.size(), AnswerLayout::KeysFirst, {1, 2, 5});
-  EXPECT_EQ(split.prompt, in_place.prompt);
-  EXPECT_EQ(split.answer, "91,406,7;315;;0,511;");
+  const std::string caption = "a person walks forward.";
+  const RenderedExample in_place = render_example(TaskKind::Key, caption, keys, kCodes.data(), kCodes.size());
+  const auto answer = [&](AnswerLayout layout, const std::vector<size_t>& at) {
+    const RenderedExample e = render_example(TaskKind::Key, caption, keys, kCodes.data(), kCodes.size(), layout, at);
+    EXPECT_EQ(e.prompt, in_place.prompt);
+    return e.answer;
+  };
+  EXPECT_EQ(answer(AnswerLayout::KeysFirst, {1, 2, 5}), "91,406,7;315;;0,511;");
+  EXPECT_EQ(answer(AnswerLayout::KeysThenMotion, {1, 2, 5}), "91,406,7;315;91;406,0,511;7");
   EXPECT_EQ(render_example(TaskKind::Key, "a", {315}, kCodes.data(), kCodes.size(), AnswerLayout::KeysFirst, {0}).answer,
             "315;;91,406,0,511,7");
-}
-
-// instruct.key_answer: keys_then_motion — the keys, then the motion in time order with a
-// ';' in place of the comma before each key (run 0 empty when the motion opens with one).
-TEST(PromptTemplate, KeysThenMotionAnswer) {
-  const std::vector<int16_t> keys = {91, 406, 7};
-  const RenderedExample in_place = render_example(TaskKind::Key, "a person walks forward.", keys, kCodes.data(), kCodes.size());
-  const RenderedExample led = render_example(TaskKind::Key, "a person walks forward.", keys, kCodes.data(),
-                                             kCodes.size(), AnswerLayout::KeysThenMotion, {1, 2, 5});
-  EXPECT_EQ(led.prompt, in_place.prompt);
-  EXPECT_EQ(led.answer, "91,406,7;315;91;406,0,511;7");
   EXPECT_EQ(render_example(TaskKind::Key, "a", {315}, kCodes.data(), kCodes.size(), AnswerLayout::KeysThenMotion, {0})
                 .answer,
             "315;;315,91,406,0,511,7");

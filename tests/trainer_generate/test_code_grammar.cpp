@@ -259,15 +259,21 @@ TEST(BpeGrammar, MultiDigitPiecesFollowTheStringRule) {
                     [&](const std::string& t) { return complete(t, codebook, max_codes); });
 }
 
+// The fields of `s` between the `sep` characters (one more than there are of them).
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> fields(1);
+  for (char c : s) {
+    if (c == sep) fields.emplace_back();
+    else fields.back() += c;
+  }
+  return fields;
+}
+
 // keys_first: ';'-fields; the first a complete non-empty list (the K keys) once a ';'
 // follows it, at most K+1 fields after it, each complete or empty but the last, which may
 // be unfinished; every number, and a comma's promise of one, counted against max_codes.
 bool keys_first_prefix(const std::string& s, int64_t codebook, int64_t max_codes) {
-  std::vector<std::string> fields(1);
-  for (char c : s) {
-    if (c == ';') fields.emplace_back();
-    else fields.back() += c;
-  }
+  const std::vector<std::string> fields = split(s, ';');
   if (fields.size() == 1) return valid_prefix(s, codebook, max_codes);
   int64_t numbers = 0, keys = 0;
   for (size_t f = 0; f < fields.size(); ++f) {
@@ -293,52 +299,55 @@ bool keys_first_complete(const std::string& s, int64_t codebook, int64_t max_cod
   return separators >= 1 && separators == 1 + int64_t(std::count(keys.begin(), keys.end(), ',')) + 1;
 }
 
-TEST(BpeGrammar, KeysFirstPiecesFollowTheirStringRule) {
+// 400 key-list answers in `layout` (1 to 3 keys, runs of 0 to 2 codes), digits not
+// split, so that BPE learns pieces across ',' and ';'; the grammar on that vocabulary
+// follows the string rule at every state of the walks.
+void walk_key_list_bpe(AnswerLayout layout, unsigned seed, const std::function<bool(const std::string&)>& prefix_ok,
+                       const std::function<bool(const std::string&)>& complete_ok) {
   test::TempDir dir;
-  // keys_first answers, digits not split: BPE learns pieces across ',' and ';'.
+  const bool led = layout == AnswerLayout::KeysThenMotion;
   std::vector<std::string> corpus;
-  std::mt19937 rng(5);
+  std::mt19937 rng(seed);
   for (int i = 0; i < 400; ++i) {
     const int keys = 1 + int(rng() % 3);
+    std::vector<unsigned> key_codes;
     std::string line;
-    for (int k = 0; k < keys; ++k) line += (k ? "," : "") + std::to_string(rng() % 40);
+    for (int k = 0; k < keys; ++k) {
+      key_codes.push_back(rng() % 40);
+      line += (k ? "," : "") + std::to_string(key_codes.back());
+    }
     for (int r = 0; r <= keys; ++r) {
       line += ";";
+      const bool opened = led && r > 0;  // the run opens with its key
+      if (opened) line += std::to_string(key_codes[size_t(r - 1)]);
       const int n = int(rng() % 3);
-      for (int k = 0; k < n; ++k) line += (k ? "," : "") + std::to_string(rng() % 40 + 100 * (k % 2));
+      for (int k = 0; k < n; ++k) line += (k || opened ? "," : "") + std::to_string(rng() % 40 + 100 * (k % 2));
     }
     corpus.push_back(line);
   }
   const Tokenizer tok = train_whole_number_bpe(corpus, dir / "keys", 140);
-  const int64_t codebook = 130, max_codes = 6;
-  CodeGrammar g(tok, codebook, max_codes);
+  CodeGrammar g(tok, 130, 6);
   ASSERT_TRUE(g.can_spell_keys_first());
   size_t mixed = 0;
   for (const auto& c : g.candidates()) mixed += c.second.size() > 1 && c.second.find(';') != std::string::npos;
   ASSERT_GE(mixed, 3u) << "the BPE learnt too few pieces holding ';' to test";
+  walk_against_rule(tok, g, CodeGrammar::start(layout), "0123456789,;", prefix_ok, complete_ok);
+}
 
-  walk_against_rule(tok, g, CodeGrammar::start(AnswerLayout::KeysFirst), "0123456789,;",
-                    [&](const std::string& t) { return keys_first_prefix(t, codebook, max_codes); },
-                    [&](const std::string& t) { return keys_first_complete(t, codebook, max_codes); });
+TEST(BpeGrammar, KeysFirstPiecesFollowTheirStringRule) {
+  walk_key_list_bpe(AnswerLayout::KeysFirst, 5, [](const std::string& t) { return keys_first_prefix(t, 130, 6); },
+                    [](const std::string& t) { return keys_first_complete(t, 130, 6); });
 }
 
 // keys_then_motion: as keys_first, but a run after the first is empty only while just
 // opened, its first number is (a prefix of, while unfinished) its key, and max_codes
 // counts the runs' numbers and a key for each run not yet complete, not the list.
 bool keys_then_motion_prefix(const std::string& s, int64_t codebook, int64_t max_codes) {
-  std::vector<std::string> fields(1);
-  for (char c : s) {
-    if (c == ';') fields.emplace_back();
-    else fields.back() += c;
-  }
+  const std::vector<std::string> fields = split(s, ';');
   if (fields.size() == 1) return valid_prefix(s, codebook, max_codes);
   const std::string& list = fields[0];
   if (list.empty() || list.back() == ',') return false;
-  std::vector<std::string> keys(1);
-  for (char c : list) {
-    if (c == ',') keys.emplace_back();
-    else keys.back() += c;
-  }
+  const std::vector<std::string> keys = split(list, ',');
   const int64_t K = int64_t(keys.size());
   if (K > max_codes || !valid_prefix(list, codebook, K)) return false;
   const int64_t runs = int64_t(fields.size()) - 1;
@@ -377,37 +386,9 @@ bool keys_then_motion_complete(const std::string& s, int64_t codebook, int64_t m
 }
 
 TEST(BpeGrammar, KeysThenMotionPiecesFollowTheirStringRule) {
-  test::TempDir dir;
-  // keys_then_motion answers, digits not split: BPE learns pieces across ',' and ';'.
-  std::vector<std::string> corpus;
-  std::mt19937 rng(7);
-  for (int i = 0; i < 400; ++i) {
-    const int keys = 1 + int(rng() % 3);
-    std::vector<int> key_codes;
-    std::string line;
-    for (int k = 0; k < keys; ++k) {
-      key_codes.push_back(int(rng() % 40));
-      line += (k ? "," : "") + std::to_string(key_codes.back());
-    }
-    for (int r = 0; r <= keys; ++r) {
-      line += ";";
-      if (r) line += std::to_string(key_codes[size_t(r - 1)]);
-      const int n = int(rng() % 3);
-      for (int k = 0; k < n; ++k) line += (k || r ? "," : "") + std::to_string(rng() % 40 + 100 * (k % 2));
-    }
-    corpus.push_back(line);
-  }
-  const Tokenizer tok = train_whole_number_bpe(corpus, dir / "led", 140);
-  const int64_t codebook = 130, max_codes = 6;
-  CodeGrammar g(tok, codebook, max_codes);
-  ASSERT_TRUE(g.can_spell_keys_first());
-  size_t mixed = 0;
-  for (const auto& c : g.candidates()) mixed += c.second.size() > 1 && c.second.find(';') != std::string::npos;
-  ASSERT_GE(mixed, 3u) << "the BPE learnt too few pieces holding ';' to test";
-
-  walk_against_rule(tok, g, CodeGrammar::start(AnswerLayout::KeysThenMotion), "0123456789,;",
-                    [&](const std::string& t) { return keys_then_motion_prefix(t, codebook, max_codes); },
-                    [&](const std::string& t) { return keys_then_motion_complete(t, codebook, max_codes); });
+  walk_key_list_bpe(AnswerLayout::KeysThenMotion, 7,
+                    [](const std::string& t) { return keys_then_motion_prefix(t, 130, 6); },
+                    [](const std::string& t) { return keys_then_motion_complete(t, 130, 6); });
 }
 
 }  // namespace
