@@ -25,7 +25,8 @@ TokenizerTrainOptions demo_tokenizer_options(const InstructOptions& o, int64_t c
   // Every code of a list one token: "c" where a list starts, ",c" after a code, so a
   // copied list is a copied token sequence (docs/method.md#demo-tokenizer).
   if (o.tokenizer_code_pieces) t.whole_pieces = code_pieces(codebook_size);
-  // key-list answers (keys_first, keys_then_motion) separate their runs with ';', which the captions may never show.
+  // Key-list answers (keys_first, keys_then_motion) separate their runs with ';', which
+  // the captions may never show.
   if (AnswerLayouts(o).any_key_list()) t.whole_pieces.push_back(";");
   return t;
 }

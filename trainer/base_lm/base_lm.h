@@ -16,7 +16,7 @@ struct BaseLmReport {
 struct BaseLmInputs {
   std::string tokenizer;        // the SentencePiece model the base is built around
   std::string motions, codes;   // pretraining text (with opts.pretrain_steps)
-  bool runs = false;            // the answers separate runs by ';' (keys_first, keys_then_motion): pretrain on it too
+  bool runs = false;            // the key answers separate runs by ';' (a key-list layout): pretrain on it too
 };
 
 // Writes config.json + model.safetensors (float32; random, or pretrained per
