@@ -129,8 +129,9 @@ bool is_subsequence(const std::vector<int16_t>& sub, const std::vector<int16_t>&
 
 }  // namespace
 
-// "k1,..;s0;..;sK" -> s0,k1,s1,...,kK,sK, and the listed keys.
-std::vector<int16_t> join_keys_first(const std::string& answer, std::vector<int16_t>& keys) {
+// keys_first "k1,..;s0;..;sK" -> s0,k1,s1,...,kK,sK; keys_then_motion "k1,..;s0;k1,s1;.."
+// -> the runs joined, each after the first opening with its key; and the listed keys.
+std::vector<int16_t> join_key_list(const std::string& answer, AnswerLayout layout, std::vector<int16_t>& keys) {
   std::vector<std::string> fields(1);
   for (char c : answer) {
     if (c == ';') fields.emplace_back();
@@ -140,14 +141,18 @@ std::vector<int16_t> join_keys_first(const std::string& answer, std::vector<int1
   EXPECT_EQ(fields.size(), keys.size() + 2) << answer;
   std::vector<int16_t> codes;
   for (size_t j = 1; j < fields.size(); ++j) {
-    if (j > 1 && j - 2 < keys.size()) codes.push_back(keys[j - 2]);
-    for (int16_t c : parse_codes(fields[j])) codes.push_back(c);
+    const std::vector<int16_t> run = parse_codes(fields[j]);
+    if (j > 1 && j - 2 < keys.size()) {
+      if (layout == AnswerLayout::KeysFirst) codes.push_back(keys[j - 2]);
+      else EXPECT_TRUE(!run.empty() && run[0] == keys[j - 2]) << answer;
+    }
+    codes.insert(codes.end(), run.begin(), run.end());
   }
   return codes;
 }
 
 void check_round_trip(const InstructData& d, const InstructionsFile& f, const Tokenizer& tok,
-                      const std::vector<TaskKind>& reversed, bool keys_first) {
+                      const std::vector<TaskKind>& reversed, AnswerLayout key_layout) {
   int64_t checked = 0;
   for (const auto& [name, s] : f.splits) {
     for (int64_t i = 0; i < s.examples(); ++i) {
@@ -162,8 +167,8 @@ void check_round_trip(const InstructData& d, const InstructionsFile& f, const To
       const std::vector<int16_t> source = expected_codes(d, s.motion[i], s.caption[i]);
       const TaskKind task = TaskKind(s.task[i]);
       std::vector<int16_t> listed_keys;
-      const bool split = keys_first && task == TaskKind::Key;
-      std::vector<int16_t> answer = split ? join_keys_first(text.substr(r + 13), listed_keys)
+      const bool split = key_layout != AnswerLayout::Time && task == TaskKind::Key;
+      std::vector<int16_t> answer = split ? join_key_list(text.substr(r + 13), key_layout, listed_keys)
                                           : parse_codes(text.substr(r + 13));
       if (std::find(reversed.begin(), reversed.end(), task) != reversed.end())
         std::reverse(answer.begin(), answer.end());

@@ -9,6 +9,7 @@
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/instructions_file.h"
 #include "dataprep/h5/motions_file.h"
+#include "dataprep/instruct/answer_layout.h"
 #include "dataprep/instruct/instruct.h"
 #include "dataprep/tokenizer/tokenizer.h"
 
@@ -31,12 +32,13 @@ InstructPaths write_instruct_data(const InstructData& data, const std::string& d
 // Decodes every example of `file` with `tokenizer` and checks BOS/EOS framing, that the
 // prompt ends in "### Response:", the caption, the condition of each task, and that the
 // parsed answer equals the source codes of its caption's span (docs/method.md#caption-pairing,
-// computed here), last to first for the tasks in `reversed`; with `keys_first`, a key
-// answer must list the condition's codes and then the runs around them
-// (docs/method.md#answer-layouts), which are joined here to give the source codes.
+// computed here), last to first for the tasks in `reversed`; with a key-list
+// `key_layout`, a key answer must list the condition's codes and then the runs around
+// them (keys_first) or the motion with a ';' before each key (keys_then_motion,
+// docs/method.md#answer-layouts), which are joined here to give the source codes.
 void check_round_trip(const InstructData& data, const InstructionsFile& file,
                       const Tokenizer& tokenizer, const std::vector<TaskKind>& reversed = {},
-                      bool keys_first = false);
+                      AnswerLayout key_layout = AnswerLayout::Time);
 
 // The reference options plus honoured spans that the small data can exercise.
 InstructOptions test_options();

@@ -62,24 +62,28 @@ TEST(InstructDataset, ReversedTasksAnswerLastToFirst) {
 }
 
 // instruct.key_answer: keys_first — key answers list the condition, then the runs around
-// it; joined they are the source codes. A key task reversed as well is refused.
-TEST(InstructDataset, KeysFirstKeyAnswersJoinToTheSource) {
+// it; keys_then_motion — the condition, then the motion with a ';' before each key. Joined
+// they are the source codes. A key task reversed as well is refused.
+TEST(InstructDataset, KeyListAnswersJoinToTheSource) {
   MG_REQUIRE_FIXTURES();
-  test::TempDir dir;
-  test::InstructData d = test::make_instruct_data(40);
-  InstructPaths p = test::write_instruct_data(d, dir.path());
-  InstructOptions o = test::test_options();
-  o.tasks = {"t2m", "init", "last", "key"};
-  o.reversed_tasks = {"last"};
-  o.key_answer = "keys_first";
-  run_instruct(o, p, 1234, 2, "config: test");
-  test::check_round_trip(d, read_instructions(p.output), Tokenizer(p.tokenizer), {TaskKind::Last}, true);
-  o.reversed_tasks = {"key"};
-  try {
-    run_instruct(o, p, 1234, 2, "");
-    FAIL() << "a key task both reversed and keys_first";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("instruct.reversed_tasks"), std::string::npos) << e.what();
+  for (AnswerLayout layout : {AnswerLayout::KeysFirst, AnswerLayout::KeysThenMotion}) {
+    SCOPED_TRACE(layout_name(layout));
+    test::TempDir dir;
+    test::InstructData d = test::make_instruct_data(40);
+    InstructPaths p = test::write_instruct_data(d, dir.path());
+    InstructOptions o = test::test_options();
+    o.tasks = {"t2m", "init", "last", "key"};
+    o.reversed_tasks = {"last"};
+    o.key_answer = layout_name(layout);
+    run_instruct(o, p, 1234, 2, "config: test");
+    test::check_round_trip(d, read_instructions(p.output), Tokenizer(p.tokenizer), {TaskKind::Last}, layout);
+    o.reversed_tasks = {"key"};
+    try {
+      run_instruct(o, p, 1234, 2, "");
+      FAIL() << "a key task both reversed and " << o.key_answer;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("instruct.reversed_tasks"), std::string::npos) << e.what();
+    }
   }
 }
 
