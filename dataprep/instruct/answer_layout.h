@@ -27,6 +27,11 @@ namespace mg {
 
 enum class AnswerLayout { Time, Reversed, KeysFirst, KeysThenMotion };
 
+// Whether `layout` lists the keys first (keys_first, keys_then_motion): ';'-separated.
+inline bool has_key_list(AnswerLayout layout) {
+  return layout == AnswerLayout::KeysFirst || layout == AnswerLayout::KeysThenMotion;
+}
+
 // "time" | "reversed" | "keys_first" | "keys_then_motion" (sample.json's answer_order).
 const char* layout_name(AnswerLayout layout);
 
@@ -40,7 +45,7 @@ class AnswerLayouts {
   AnswerLayout of(TaskKind task) const;
   // Whether the key answers list their keys first (keys_first, keys_then_motion): their
   // ';' must be a piece of the tokenizer.
-  bool any_key_list() const { return key_ != AnswerLayout::Time; }
+  bool any_key_list() const { return has_key_list(key_); }
 
  private:
   std::vector<TaskKind> reversed_;

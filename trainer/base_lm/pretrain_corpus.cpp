@@ -9,14 +9,14 @@ namespace mg {
 
 namespace {
 constexpr uint64_t kDocumentStream = 41;
+constexpr uint64_t kHeldOutCopyStream = 42;
+constexpr uint64_t kCopyStream = 43;
 
 std::string code_list(const std::vector<int64_t>& codes) {
   std::string list;
   for (int64_t code : codes) list += (list.empty() ? "" : ",") + std::to_string(code);
   return list;
 }
-constexpr uint64_t kHeldOutCopyStream = 42;
-constexpr uint64_t kCopyStream = 43;
 }
 
 PretrainCorpus::PretrainCorpus(const MotionsFile& m, const CodesFile& c, const std::string& source, uint64_t seed,

@@ -92,9 +92,6 @@ std::string strict_key_list(const std::string& text, int64_t codebook, AnswerLay
   return "";
 }
 
-bool key_list_layout(AnswerLayout layout) {
-  return layout == AnswerLayout::KeysFirst || layout == AnswerLayout::KeysThenMotion;
-}
 
 }  // namespace
 
@@ -102,12 +99,12 @@ ParsedAnswer parse_code_answer(const std::string& answer, int64_t codebook_size,
                                int64_t max_codes) {
   ParsedAnswer r;
   const std::string text = trim(answer);
-  r.error = key_list_layout(layout) ? strict_key_list(text, codebook_size, layout, r.codes)
+  r.error = has_key_list(layout) ? strict_key_list(text, codebook_size, layout, r.codes)
                                     : strict_parse(text, codebook_size, r.codes);
   r.strict_ok = r.error.empty();
   if (!r.strict_ok) {
     const std::vector<std::string> fields = split_fields(text);
-    if (!key_list_layout(layout) || fields.size() < 2) {
+    if (!has_key_list(layout) || fields.size() < 2) {
       r.codes = lenient_parse(text, codebook_size);
     } else {
       std::vector<std::vector<int64_t>> runs;

@@ -29,15 +29,16 @@ CodeGrammar::CodeGrammar(const Tokenizer& tok, int64_t codebook_size, int64_t ma
 
 CodeGrammar::State CodeGrammar::start(AnswerLayout layout) {
   State s;
-  s.keys_first = layout == AnswerLayout::KeysFirst || layout == AnswerLayout::KeysThenMotion;
-  s.led = layout == AnswerLayout::KeysThenMotion;
+  s.layout = layout;
   return s;
 }
 
 namespace {
 
+bool led(const CodeGrammar::State& s) { return s.layout == AnswerLayout::KeysThenMotion; }
+
 // keys_then_motion: the codes the unopened runs need for their keys.
-int64_t reserved(const CodeGrammar::State& s) { return s.led && s.keys >= 0 ? s.keys + 1 - s.runs : 0; }
+int64_t reserved(const CodeGrammar::State& s) { return led(s) && s.keys >= 0 ? s.keys + 1 - s.runs : 0; }
 
 }  // namespace
 
@@ -50,18 +51,18 @@ bool CodeGrammar::simulate(State& s, const std::string& text) const {
     }
     if (c == ',') {
       if (t.value < 0 || t.codes + 1 + reserved(t) >= max_codes_) return false;  // room for one more
-      if (t.led && t.keys < 0) t.listed.push_back(t.value);
+      if (led(t) && t.keys < 0) t.listed.push_back(t.value);
       ++t.codes;
       t.value = -1;
       t.after_separator = false;
       continue;
     }
     if (c == ';') {
-      if (!t.keys_first) return false;
+      if (!has_key_list(t.layout)) return false;
       if (t.keys < 0) {  // the key list ends: it holds at least one code
         if (t.value < 0) return false;
         t.keys = ++t.codes;
-        if (t.led) {
+        if (led(t)) {
           t.listed.push_back(t.value);
           t.codes = 0;
         }
@@ -72,7 +73,7 @@ bool CodeGrammar::simulate(State& s, const std::string& text) const {
       ++t.runs;
       t.value = -1;
       t.after_separator = true;
-      if (t.led && t.runs >= 2) {
+      if (led(t) && t.runs >= 2) {
         t.leading = true;
         t.lead = std::to_string(t.listed[size_t(t.runs - 2)]);
       }
@@ -95,7 +96,7 @@ bool CodeGrammar::simulate(State& s, const std::string& text) const {
 }
 
 bool CodeGrammar::may_end(const State& s) const {
-  if (!s.keys_first) return s.value >= 0;
+  if (!has_key_list(s.layout)) return s.value >= 0;
   // After a code, or on an empty last run; never after a comma or inside a run's key.
   return s.keys >= 0 && s.runs == s.keys + 1 && (s.value >= 0 || s.after_separator) && s.lead.empty();
 }

@@ -30,11 +30,10 @@ class CodeGrammar {
     int64_t value = -1;   // the number being read (-1: at the start of a number)
     int64_t codes = 0;    // numbers completed
     bool done = false;    // EOS emitted
-    bool keys_first = false;  // a key-list layout (keys_first, keys_then_motion)
+    AnswerLayout layout = AnswerLayout::Time;
     int64_t keys = -1;    // key lists: codes listed before the first ';' (-1: still listing)
     int64_t runs = 0;     // key lists: runs opened by a ';'
     bool after_separator = false;  // key lists: the last character was ';'
-    bool led = false;     // keys_then_motion
     std::vector<int64_t> listed;   // keys_then_motion: the listed keys
     bool leading = false;          // keys_then_motion: the number being read is a run's key
     std::string lead;              // its digits still to come
