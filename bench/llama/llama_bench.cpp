@@ -20,7 +20,9 @@
 
 #include "bench/common/baseline_env.h"
 #include "bench/common/bench_util.h"
+#include "trainer/llama/decode_gemv.h"
 #include "trainer/llama/llama_model.h"
+#include "trainer/runtime/kernel_choice.h"
 #include "trainer/runtime/start_runtime.h"
 
 namespace mg {
@@ -241,6 +243,8 @@ int main(int argc, char** argv) {
   if (gen_sample > 1) std::printf("(recompute timed on every %d-th step, scaled)\n", gen_sample);
   print_row("generation 200 tokens: KV cache vs recompute", num(cached, "tok/s"), num(recompute, "tok/s"),
             cached / recompute, ">= 10x");
+  std::printf("(decoding's small products: %s, the per-CPU kernel choice cached in %s)\n",
+              decode_gemv_pays() ? "decode_gemv" : "torch::linear", kernel_cache_path().c_str());
   if (!skip_rss) {
     LlamaConfig big = train_config();
     big.hidden_size = 2048, big.intermediate_size = 5632, big.num_hidden_layers = rss_layers;

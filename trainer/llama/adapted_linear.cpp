@@ -11,7 +11,8 @@ torch::Tensor frozen_linear(const torch::Tensor& x, const torch::Tensor& w) {
   const int64_t K = w.size(1), rows = K > 0 ? x.numel() / K : 0;
   const bool no_autograd = !torch::GradMode::is_enabled() || (!x.requires_grad() && !w.requires_grad());
   if (!no_autograd || rows < 1 || rows > kDecodeGemvMaxRows || !x.device().is_cpu() ||
-      x.scalar_type() != torch::kFloat32 || w.scalar_type() != torch::kFloat32 || !w.is_contiguous())
+      x.scalar_type() != torch::kFloat32 || w.scalar_type() != torch::kFloat32 || !w.is_contiguous() ||
+      !decode_gemv_pays())
     return torch::linear(x, w);
   const torch::Tensor xc = x.contiguous();
   std::vector<int64_t> shape = x.sizes().vec();

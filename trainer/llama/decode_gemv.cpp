@@ -3,6 +3,13 @@
 
 #include <ATen/Parallel.h>
 #include <immintrin.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+
+#include "trainer/runtime/kernel_choice.h"
 
 namespace mg {
 namespace {
@@ -69,6 +76,29 @@ void decode_gemv(const float* x, int64_t M, int64_t K, const float* W, int64_t N
     if (avx2) rows_avx2(x, M, K, W, n0, n1, N, y);
     else rows_portable(x, M, K, W, n0, n1, N, y);
   });
+}
+
+bool decode_gemv_pays() {
+  static const bool pays = use_fast_kernel("decode_gemv/1", [] {
+    torch::NoGradGuard no_grad;
+    const int64_t K = 2048, N = 2048;
+    torch::Tensor x = torch::randn({1, K}), w = torch::randn({N, K}) / 45.0, y = torch::empty({1, N});
+    const auto best = [](const std::function<void()>& f) {
+      f();
+      double t = 1e30;
+      for (int i = 0; i < 5; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        f();
+        t = std::min(t, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+      return t;
+    };
+    KernelTimes t;
+    t.portable_s = best([&] { y = torch::linear(x, w); });
+    t.fast_s = best([&] { decode_gemv(x.data_ptr<float>(), 1, K, w.data_ptr<float>(), N, y.data_ptr<float>()); });
+    return t;
+  });
+  return pays;
 }
 
 }  // namespace mg

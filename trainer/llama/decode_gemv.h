@@ -4,7 +4,9 @@
 // bandwidth, while streaming W at memory bandwidth is several times faster (bench/README.md),
 // and decoding is nothing but streaming every weight once per token. The kernel splits N
 // over threads and reads each weight row once for all M rows (AVX2+FMA when the CPU has
-// them, portable code otherwise).
+// them, portable code otherwise). It is the fast path of a per-CPU kernel choice
+// (trainer/runtime/kernel_choice.h): where it does not beat the BLAS, frozen products keep
+// torch::linear.
 #include <cstdint>
 
 namespace mg {
@@ -13,5 +15,9 @@ namespace mg {
 constexpr int64_t kDecodeGemvMaxRows = 4;
 
 void decode_gemv(const float* x, int64_t M, int64_t K, const float* W, int64_t N, float* y);
+
+// Whether decode_gemv beats torch::linear on this CPU: one row through a 2048 x 2048
+// float32 weight (memory-bound, as decoding is), timed once per CPU model and cached.
+bool decode_gemv_pays();
 
 }  // namespace mg
