@@ -20,20 +20,29 @@ set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1")
 option(MOTIONGPT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MOTIONGPT_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(MOTIONGPT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# The GPU machine's build (bench/gpu/run_gpu_checks.sh): only core, safetensors, npy,
+# runtime, llama and bench/gpu's gpu_check, so MPI, HDF5, yaml-cpp and SentencePiece are
+# neither needed nor looked for. Off: the whole project, as always.
+option(MOTIONGPT_GPU_CHECK_ONLY "Configure only the LLaMA/LoRA libraries and bench/gpu" OFF)
 set(MOTIONGPT_FIXTURES "${CMAKE_SOURCE_DIR}/../shared/fixtures" CACHE PATH
     "Folder with the shared fixtures (tests skip when it is absent)")
 
 find_package(Threads REQUIRED)
 find_package(Torch REQUIRED)
-find_package(MPI REQUIRED COMPONENTS C)
-find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT MOTIONGPT_GPU_CHECK_ONLY)
+  find_package(MPI REQUIRED COMPONENTS C)
+  find_package(HDF5 REQUIRED COMPONENTS C)
+endif()
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(spdlog REQUIRED)
-find_package(yaml-cpp REQUIRED)
+if(NOT MOTIONGPT_GPU_CHECK_ONLY)
+  find_package(yaml-cpp REQUIRED)
+endif()
 # libzip through pkg-config: Debian's libzip CMake package also imports its command-line
 # tools, which libzip-dev does not install.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+if(NOT MOTIONGPT_GPU_CHECK_ONLY)
 find_library(SENTENCEPIECE_LIB sentencepiece REQUIRED)
 find_library(SENTENCEPIECE_TRAIN_LIB sentencepiece_train REQUIRED)
 find_path(SENTENCEPIECE_INCLUDE sentencepiece_processor.h REQUIRED)
@@ -46,6 +55,7 @@ add_library(mg_hdf5 INTERFACE)
 target_link_libraries(mg_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
 target_include_directories(mg_hdf5 INTERFACE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(mg_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
+endif()
 
 # Unity builds: each target's sources compile in batches of 8 as one translation unit,
 # so the libtorch templates every file uses are instantiated and compiled once a batch
@@ -100,6 +110,12 @@ function(mg_add_components dir)
 endfunction()
 
 add_subdirectory(core)
+if(MOTIONGPT_GPU_CHECK_ONLY)
+  foreach(dir dataprep/npy checkpoints/safetensors trainer/runtime trainer/llama bench/gpu)
+    add_subdirectory(${dir})
+  endforeach()
+  return()
+endif()
 mg_add_components(dataprep)
 mg_add_components(checkpoints)
 mg_add_components(trainer)

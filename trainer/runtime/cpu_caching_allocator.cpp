@@ -4,6 +4,7 @@
 #include <c10/core/Allocator.h>
 #include <c10/core/CPUAllocator.h>
 #include <sys/mman.h>
+#include <torch/version.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +15,15 @@
 #include <mutex>
 #include <new>
 #include <string>
+
+// libtorch 2.3 made Allocator::allocate non-const and copy_data pure virtual.
+#if TORCH_VERSION_MAJOR > 2 || (TORCH_VERSION_MAJOR == 2 && TORCH_VERSION_MINOR >= 3)
+#define MG_ALLOCATE_CONST
+#define MG_ALLOCATOR_COPY_DATA 1
+#else
+#define MG_ALLOCATE_CONST const
+#define MG_ALLOCATOR_COPY_DATA 0
+#endif
 
 namespace mg {
 namespace {
@@ -42,12 +52,15 @@ class CachingCpuAllocator final : public c10::Allocator {
     }
   }
 
-  c10::DataPtr allocate(std::size_t n) const override {
+  c10::DataPtr allocate(std::size_t n) MG_ALLOCATE_CONST override {
     if (n == 0) return {nullptr, nullptr, &release, c10::Device(c10::DeviceType::CPU)};
     void* p = const_cast<CachingCpuAllocator*>(this)->take(cpu_cache_size_class(n));
     return {p, p, &release, c10::Device(c10::DeviceType::CPU)};
   }
   c10::DeleterFnPtr raw_deleter() const override { return &release; }
+#if MG_ALLOCATOR_COPY_DATA
+  void copy_data(void* dest, const void* src, std::size_t count) const override { default_copy_data(dest, src, count); }
+#endif
 
   static void release(void* p) {
     if (p) instance().give_back(p);
