@@ -82,7 +82,9 @@ bool decode_gemv_pays() {
   static const bool pays = use_fast_kernel("decode_gemv/1", [] {
     torch::NoGradGuard no_grad;
     const int64_t K = 2048, N = 2048;
-    torch::Tensor x = torch::randn({1, K}), w = torch::randn({N, K}) / 45.0, y = torch::empty({1, N});
+    // Constant operands: the time does not depend on the values, and drawing them would
+    // move the global generator, so that a process's results would depend on the cache.
+    torch::Tensor x = torch::full({1, K}, 0.5), w = torch::full({N, K}, 0.01), y = torch::empty({1, N});
     const auto best = [](const std::function<void()>& f) {
       f();
       double t = 1e30;
