@@ -11,6 +11,32 @@ namespace {
 
 using Codes = std::vector<int64_t>;
 
+struct Parsed {
+  const char* answer;
+  Codes codes;
+};
+struct Refused {
+  const char* answer;
+  const char* reason;  // substring of the error
+  Codes lenient;
+};
+
+// Each of `ok` parses strictly to its codes, each of `bad` is refused with its reason and
+// read leniently to its codes, in `layout`.
+void expect_parses(AnswerLayout layout, const std::vector<Parsed>& ok, const std::vector<Refused>& bad) {
+  for (const Parsed& c : ok) {
+    auto r = parse_code_answer(c.answer, 300, layout);
+    EXPECT_TRUE(r.strict_ok) << c.answer << ": " << r.error;
+    EXPECT_EQ(r.codes, c.codes) << c.answer;
+  }
+  for (const Refused& c : bad) {
+    auto r = parse_code_answer(c.answer, 300, layout);
+    EXPECT_FALSE(r.strict_ok) << c.answer;
+    EXPECT_NE(r.error.find(c.reason), std::string::npos) << c.answer << " -> " << r.error;
+    EXPECT_EQ(r.codes, c.lenient) << c.answer;
+  }
+}
+
 TEST(AnswerParser, StrictAcceptsPlainListsAndSurroundingSpace) {
   auto a = parse_code_answer("12,5,299", 300);
   EXPECT_TRUE(a.strict_ok);
@@ -55,78 +81,42 @@ TEST(AnswerParser, ReversedAndKeysFirstAnswersComeBackInTimeOrder) {
   // Past max_codes (a lenient parse only) the first codes the answer wrote are kept.
   EXPECT_EQ(parse_code_answer("1 2 3 4", 300, AnswerLayout::Time, 2).codes, (Codes{1, 2}));
   EXPECT_EQ(parse_code_answer("5 4 3 2 1", 300, AnswerLayout::Reversed, 3).codes, (Codes{3, 4, 5}));
-  struct Case {
-    const char* answer;
-    Codes codes;
-  };
-  const Case ok[] = {
-      {"91,206,7;15;;0,11;", {15, 91, 206, 0, 11, 7}},  // keys 1, 2 and 5 of the motion
-      {"5;;", {5}},
-      {"5;1,2;3", {1, 2, 5, 3}},
-      {" 4,4;;; \n", {4, 4}},
-  };
-  for (const Case& c : ok) {
-    auto r = parse_code_answer(c.answer, 300, AnswerLayout::KeysFirst);
-    EXPECT_TRUE(r.strict_ok) << c.answer << ": " << r.error;
-    EXPECT_EQ(r.codes, c.codes) << c.answer;
-  }
-  struct Bad {
-    const char* answer;
-    const char* reason;
-    Codes lenient;  // a key only where a ';' gives it a place
-  };
-  const Bad bad[] = {
-      {"5;1", "1 keys need 2 runs after them, found 1", {1}},
-      {"5;1;2;3", "1 keys need 2 runs after them, found 3", {1, 5, 2, 3}},
-      {";1;2", "keys: empty answer", {1, 2}},
-      {"5,6", "2 keys need 3 runs after them, found 0", {5, 6}},
-      {"5;1,;2", "run 0: trailing comma", {1, 5, 2}},
-      {"5;1;300", "run 1: code 300 >= codebook size 300", {1, 5}},
-  };
-  for (const Bad& c : bad) {
-    auto r = parse_code_answer(c.answer, 300, AnswerLayout::KeysFirst);
-    EXPECT_FALSE(r.strict_ok) << c.answer;
-    EXPECT_NE(r.error.find(c.reason), std::string::npos) << c.answer << " -> " << r.error;
-    EXPECT_EQ(r.codes, c.lenient) << c.answer;
-  }
+  // keys_first: lenient places a key only where a ';' gives it a place.
+  expect_parses(AnswerLayout::KeysFirst,
+                {
+                    {"91,206,7;15;;0,11;", {15, 91, 206, 0, 11, 7}},  // keys 1, 2 and 5 of the motion
+                    {"5;;", {5}},
+                    {"5;1,2;3", {1, 2, 5, 3}},
+                    {" 4,4;;; \n", {4, 4}},
+                },
+                {
+                    {"5;1", "1 keys need 2 runs after them, found 1", {1}},
+                    {"5;1;2;3", "1 keys need 2 runs after them, found 3", {1, 5, 2, 3}},
+                    {";1;2", "keys: empty answer", {1, 2}},
+                    {"5,6", "2 keys need 3 runs after them, found 0", {5, 6}},
+                    {"5;1,;2", "run 0: trailing comma", {1, 5, 2}},
+                    {"5;1;300", "run 1: code 300 >= codebook size 300", {1, 5}},
+                });
   // A plain list never takes ';'.
   EXPECT_FALSE(parse_code_answer("5;1;2", 300).strict_ok);
 }
 
+// keys_then_motion: lenient joins the runs as written.
 TEST(AnswerParser, KeysThenMotionAnswersAreTheirRuns) {
-  struct Case {
-    const char* answer;
-    Codes codes;
-  };
-  const Case ok[] = {
-      {"91,206,7;15;91;206,0,11;7", {15, 91, 206, 0, 11, 7}},  // keys 1, 2 and 5 of the motion
-      {"5;;5", {5}},
-      {"5;1,2;5,3", {1, 2, 5, 3}},
-      {" 4,4;;4;4 \n", {4, 4}},
-  };
-  for (const Case& c : ok) {
-    auto r = parse_code_answer(c.answer, 300, AnswerLayout::KeysThenMotion);
-    EXPECT_TRUE(r.strict_ok) << c.answer << ": " << r.error;
-    EXPECT_EQ(r.codes, c.codes) << c.answer;
-  }
-  struct Bad {
-    const char* answer;
-    const char* reason;
-    Codes lenient;  // the runs as written
-  };
-  const Bad bad[] = {
-      {"5;1", "1 keys need 2 runs after them, found 1", {1}},
-      {"5;1;3", "run 1 does not open with key 5", {1, 3}},
-      {"5;1;", "run 1 does not open with key 5", {1}},
-      {"5,6;;5;7", "run 2 does not open with key 6", {5, 7}},
-      {"5;1;5,", "run 1: trailing comma", {1, 5}},
-  };
-  for (const Bad& c : bad) {
-    auto r = parse_code_answer(c.answer, 300, AnswerLayout::KeysThenMotion);
-    EXPECT_FALSE(r.strict_ok) << c.answer;
-    EXPECT_NE(r.error.find(c.reason), std::string::npos) << c.answer << " -> " << r.error;
-    EXPECT_EQ(r.codes, c.lenient) << c.answer;
-  }
+  expect_parses(AnswerLayout::KeysThenMotion,
+                {
+                    {"91,206,7;15;91;206,0,11;7", {15, 91, 206, 0, 11, 7}},  // keys 1, 2 and 5 of the motion
+                    {"5;;5", {5}},
+                    {"5;1,2;5,3", {1, 2, 5, 3}},
+                    {" 4,4;;4;4 \n", {4, 4}},
+                },
+                {
+                    {"5;1", "1 keys need 2 runs after them, found 1", {1}},
+                    {"5;1;3", "run 1 does not open with key 5", {1, 3}},
+                    {"5;1;", "run 1 does not open with key 5", {1}},
+                    {"5,6;;5;7", "run 2 does not open with key 6", {5, 7}},
+                    {"5;1;5,", "run 1: trailing comma", {1, 5}},
+                });
 }
 
 TEST(AnswerParser, CodeListForConditionsIsStrictAndNamesTheField) {

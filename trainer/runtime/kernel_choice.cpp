@@ -50,11 +50,13 @@ int cached_verdict(const Json& cache, const std::string& cpu, const std::string&
   return e.at("fast").as_bool() ? 1 : 0;
 }
 
-void write_cache(const std::string& path, const std::string& cpu, const std::string& op, const KernelTimes& t,
-                 bool fast) {
+// Adds the verdict to `cache` (read under the file lock, so no other process wrote since)
+// and writes it to `path`.
+void write_cache(const std::string& path, Json cache, const std::string& cpu, const std::string& op,
+                 const KernelTimes& t, bool fast) {
   if (path.empty()) return;
   try {
-    Json cache = read_cache(path);  // again: another process may have added entries
+    if (!cache.contains(cpu) || !cache.at(cpu).is_object()) cache[cpu] = Json::object();
     Json& entry = cache[cpu][op];
     entry["fast"] = fast;
     entry["portable_s"] = t.portable_s;
@@ -123,7 +125,8 @@ bool use_fast_kernel(const std::string& op, const std::function<KernelTimes()>& 
   if (auto it = choices().find(op); it != choices().end()) return it->second;
   const std::string cpu = cpu_model_name(), path = kernel_cache_path();
   const CacheLock file_lock(path);
-  const int cached = cached_verdict(read_cache(path), cpu, op);
+  const Json cache = read_cache(path);
+  const int cached = cached_verdict(cache, cpu, op);
   bool fast;
   if (cached >= 0) {
     fast = cached == 1;
@@ -132,7 +135,7 @@ bool use_fast_kernel(const std::string& op, const std::function<KernelTimes()>& 
     fast = t.fast_s < kFastKernelMargin * t.portable_s;
     spdlog::info("kernel choice on {}: {} takes its {} path ({:.3g} ms portable, {:.3g} ms fast){}", cpu, op,
                 fast ? "fast" : "portable", 1e3 * t.portable_s, 1e3 * t.fast_s, path.empty() ? "" : ", cached in " + path);
-    write_cache(path, cpu, op, t, fast);
+    write_cache(path, cache, cpu, op, t, fast);
   }
   choices()[op] = fast;
   return fast;
