@@ -3,7 +3,8 @@
 # [COST c]) builds one GoogleTest executable from the folder's *.cpp and registers its
 # cases with CTest (a high COST starts a long case first, beside the short ones).
 # Tests find the shared fixtures through MOTIONGPT_FIXTURES and the built CLI through
-# MOTIONGPT_BIN; tests/common/ holds helpers (fixture lookup, temp dirs, python oracles).
+# MOTIONGPT_BIN when they are set, else through the configure-time paths compiled into
+# mg_test_common; tests/common/ holds helpers (fixture lookup, temp dirs, python oracles).
 add_library(mg_test_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_env.cpp
                                    ${CMAKE_CURRENT_SOURCE_DIR}/common/metrics_csv.cpp)
 target_include_directories(mg_test_common PUBLIC ${CMAKE_SOURCE_DIR})
@@ -49,8 +50,10 @@ function(mg_test name)
   gtest_discover_tests(${name}
       DISCOVERY_MODE PRE_TEST
       DISCOVERY_TIMEOUT 60
+      # One variable only: gtest_discover_tests flattens PROPERTIES, so a list value
+      # would reach the tests as its first element alone.
       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} COST ${ARG_COST}
-                 ENVIRONMENT "MOTIONGPT_FIXTURES=${MOTIONGPT_FIXTURES};MOTIONGPT_BIN=$<TARGET_FILE:motiongpt>;OMP_NUM_THREADS=1")
+                 ENVIRONMENT "MOTIONGPT_FIXTURES=${MOTIONGPT_FIXTURES}")
 endfunction()
 
 file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
