@@ -43,6 +43,8 @@ vqvae:
     depth: 2
   train:
     steps: 1200
+    conv_algorithm: winograd # not auto: the demo's numbers must not depend on a timing taken on
+                             # the machine (the two paths round differently)
     batch: 32
     window: 64
     lr: 5.0e-4
@@ -104,6 +106,8 @@ generate:
   render_size: 320
   temperature: 0.5           # the reference's 0.8 is LLaMA-13B's; sharper sampling follows the
                              # text better here (text-only R-Precision top-3 0.43 vs 0.34 at r16)
+  key_candidates: 8          # key prompts: keep the best of 8 answers by the VQ-VAE's round trip
+                             # (docs/method.md#key-candidates; gap closed 40% -> 54% on seed 1234)
 
 evaluate:
   ranks: 2                   # the ranks share the prompts; the report is the one of 1 rank

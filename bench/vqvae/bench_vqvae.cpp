@@ -4,8 +4,9 @@
 // AdamW) of the paper-size VQ-VAE at B x T windows, and encode throughput for clips of
 // L frames, against tests/.../torch_baseline.py (PyTorch eager, same thread count)
 // run from here. Prints one table of absolute rates and ratios. The training step runs
-// twice: with the Winograd k3 convolutions (the default, trainer/vqvae/winograd_conv1d.h)
-// and with torch::conv1d everywhere; the FLOPs of both algorithms are printed. The
+// twice: with the Winograd k3 convolutions (trainer/vqvae/winograd_conv1d.h) and with
+// torch::conv1d everywhere; the FLOPs of both algorithms are printed, and the path that
+// vqvae.train.conv_algorithm: auto (the default) takes on this CPU. The
 // Winograd path allocates ~20 MB of transform buffers per layer per step, so it only pays
 // off under the caching CPU allocator (trainer/runtime; this program and `motiongpt`
 // install it): with glibc's allocator every step page-faults those buffers in again.
@@ -20,6 +21,7 @@
 #include <string>
 
 #include "bench/common/baseline_env.h"
+#include "trainer/runtime/kernel_choice.h"
 #include "trainer/runtime/start_runtime.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/training/adamw.h"
@@ -195,5 +197,7 @@ int main(int argc, char** argv) {
               ph_wino[0], ph_wino[1], ph_wino[2], ph_direct[0], ph_direct[1], ph_direct[2]);
   std::printf("conv GFLOP per training step: direct %.1f (k3 layers %.1f), Winograd %.1f (%.2fx fewer)\n",
               fl.direct / 1e9, fl.k3_direct / 1e9, fl.winograd / 1e9, fl.direct / fl.winograd);
+  std::printf("conv_algorithm auto on this CPU: %s (the per-CPU kernel choice vqvae_winograd/1, cached in %s)\n",
+              mg::winograd_training_pays() ? "winograd" : "direct", mg::kernel_cache_path().c_str());
   return 0;
 }

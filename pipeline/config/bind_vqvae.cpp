@@ -33,7 +33,7 @@ void bind(Binder& b, VqvaeOptions& o) {
     t.field("commit_weight", v.commit_weight).min(0.0);
     t.field("vel_weight", v.vel_weight).min(0.0);
     t.field("vel_loss", v.vel_loss).one_of({"velocity", "ric_positions"});
-    t.field("conv_algorithm", v.conv_algorithm).one_of({"winograd", "direct"});
+    t.field("conv_algorithm", v.conv_algorithm).one_of({"auto", "winograd", "direct"});
     t.field("log_every", v.log_every).min(1);
     t.field("val_every", v.val_every).min(0);
     t.field("val_max_clips", v.val_max_clips).min(0);

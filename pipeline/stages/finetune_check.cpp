@@ -37,6 +37,8 @@ GenerationCheck make_generation_check(const Config& c) {
     CheckState& s = *state;
     if (!s.generator) {
       s.job = make_generate_job(c);
+      // The check follows the model itself: one answer per prompt, no key candidates.
+      s.job.opts.key_candidates = 1;
       s.opts = c.evaluate;
       s.opts.split = "val";
       s.opts.max_items = c.finetune.eval_items;

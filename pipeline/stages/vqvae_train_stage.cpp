@@ -15,9 +15,12 @@ const std::vector<std::string> kNotInResult = {
     "vqvae.train.val_max_clips", "vqvae.train.checkpoint_every", "vqvae.train.keep_checkpoints",
     "vqvae.train.resume", "vqvae.train.allow_resume_mismatch"};
 
+// A resume also ignores vqvae.train.conv_algorithm: the checkpoint records the path it
+// trained with, and the resume keeps it.
 std::string resume_fingerprint(const Config& c) {
   std::vector<std::string> excluded = kNotInResult;
   excluded.push_back("vqvae.train.steps");
+  excluded.push_back("vqvae.train.conv_algorithm");
   return result_config_text(c, {"vqvae"}, excluded) + "run.seed: " + std::to_string(c.run.seed) + "\n";
 }
 

@@ -42,6 +42,8 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
       "for s in samples:\n"
       "    d = s[:-len('sample.json')]\n    info = json.load(open(s))\n"
       "    assert info['parsed'], info\n"
+      "    assert info['candidates'] == (8 if info['task'] == 'key' else 1), info\n"
+      "    assert 0 <= info['candidate'] < info['candidates'], info\n"
       "    j = np.load(d + 'joints.npy'); f = np.load(d + 'features.npy'); k = np.load(d + 'codes.npy')\n"
       "    assert j.shape == (4 * len(k), 22, 3) and f.shape == (4 * len(k), 263), (j.shape, f.shape)\n"
       "    g = Image.open(d + 'motion.gif'); assert g.n_frames == len(j)\n"
@@ -93,12 +95,13 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
                                   "), FID " + std::to_string(text_fid) + " (random " + std::to_string(random_fid) + ")");
   EXPECT_GE(text_top3, 0.5 * real_top3);
   EXPECT_LE(text_fid, random_fid / 3);
-  // Conditions: every task is measured, every answer parses, and Recon with the condition
-  // is below text-only. The initial and the last pose are honoured (reproduced, most of the
-  // gap to the VQ floor closed). The key codes are reproduced in most answers, a share that
-  // answers ignoring them do not reach (time-order answers, which do not use them: 19%),
-  // and close a fifth of the gap at least (40-48% measured on three seeds, the target of
-  // 50% not reached: README, "What this shows").
+  // Conditions: every task is measured, every answer parses, Recon with the condition is
+  // below text-only and the condition codes are in at least 90% of answers (time-order key
+  // answers, which do not use the keys: 19%). The initial and the last pose close at least
+  // half of the gap to the VQ floor (89-99% measured on three seeds). The key poses close
+  // 54%, 50% and 64% on three seeds with the demo's 8 key candidates, 40-48% with one
+  // answer: the bound of 45% fails a fall back to one answer on this seed and leaves
+  // room for another CPU's rounding (README, "What this shows").
   std::set<std::string> tasks;
   for (const Json& t : report.at("pose_consistency").as_array()) {
     const std::string task = t.at("task").as_string();
@@ -113,13 +116,8 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
     EXPECT_EQ(t.at("parse_failures").as_int(), 0) << task;
     EXPECT_EQ(t.at("parse_failures_text_only").as_int(), 0) << task;
     EXPECT_LT(cond, text) << task;
-    if (task == "init" || task == "last") {
-      EXPECT_GE(reproduced, 0.9) << task;
-      EXPECT_GE(gap, 0.5) << task;
-    } else {
-      EXPECT_GE(reproduced, 0.75) << task;
-      EXPECT_GE(gap, 0.2) << task;
-    }
+    EXPECT_GE(reproduced, 0.9) << task;
+    EXPECT_GE(gap, task == "key" ? 0.45 : 0.5) << task;
   }
   EXPECT_EQ(tasks, (std::set<std::string>{"init", "last", "key"}));
 

@@ -57,6 +57,17 @@ TEST(Config, OutOfRangeAndChoice) {
   EXPECT_NE(e.find("winograd"), std::string::npos) << e;
 }
 
+// vqvae.train.conv_algorithm: "auto" (the per-CPU kernel choice) is the default and a
+// value; anything but the three is refused, naming the key and the choices.
+TEST(Config, ConvAlgorithmTakesAuto) {
+  EXPECT_EQ(parse_config("run:\n  seed: 3\n", "t").vqvae.train.conv_algorithm, "auto");
+  for (const std::string v : {"auto", "winograd", "direct"})
+    EXPECT_EQ(parse_config("vqvae:\n  train:\n    conv_algorithm: " + v + "\n", "t").vqvae.train.conv_algorithm, v);
+  const std::string e = error_of("vqvae:\n  train:\n    conv_algorithm: fastest\n");
+  EXPECT_NE(e.find("vqvae.train.conv_algorithm"), std::string::npos) << e;
+  EXPECT_NE(e.find("auto"), std::string::npos) << e;
+}
+
 // The answer layout and answer noise keys: an unknown or repeated task, an unknown key
 // layout, a key task both reversed and keys_first, and a share out of range are refused
 // naming the key.

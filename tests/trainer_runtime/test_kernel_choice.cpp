@@ -2,6 +2,7 @@
 // measured once, cached per CPU model in a JSON file (read back by Python's json), the
 // margin the fast path must beat, the MOTIONGPT_KERNELS override, and a broken or
 // unwritable cache that never stops the process.
+#include <ATen/Parallel.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -63,15 +64,25 @@ TEST_F(KernelChoice, MeasuredOnceThenReadFromTheCache) {
   EXPECT_FALSE(use_fast_kernel("op_b/1", times(2e-3, 1e-3)));
   EXPECT_EQ(measured_, 2);
   EXPECT_TRUE(partial_leftovers(cache).empty());
-  // The file as Python reads it: CPU model -> op -> verdict and both times.
+  // The file as Python reads it: CPU model -> op at this thread count -> verdict and
+  // both times.
+  const std::string threads = std::to_string(at::get_num_threads());
   const CommandResult r = run_python(
       "import json\n"
       "c = json.load(open('" + cache + "'))\n"
       "cpu = '" + cpu_model_name() + "'\n"
-      "a, b = c[cpu]['op_a/1'], c[cpu]['op_b/1']\n"
+      "a, b = c[cpu]['op_a/1@" + threads + "t'], c[cpu]['op_b/1@" + threads + "t']\n"
       "print(list(c) == [cpu], a['fast'], a['portable_s'], a['fast_s'], b['fast'])\n");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output, "True True 0.002 0.001 False\n");
+  // Another thread count is another verdict, measured on its own.
+  const int before = at::get_num_threads();
+  at::set_num_threads(before == 1 ? 2 : 1);
+  EXPECT_FALSE(use_fast_kernel("op_a/1", times(1e-3, 2e-3)));
+  EXPECT_EQ(measured_, 3);
+  at::set_num_threads(before);
+  EXPECT_TRUE(use_fast_kernel("op_a/1", times(1e-3, 2e-3)));
+  EXPECT_EQ(measured_, 3);
 }
 
 // The fast path must be at least 5% faster (kFastKernelMargin): a tie keeps the reference.

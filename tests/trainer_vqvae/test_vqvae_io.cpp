@@ -65,21 +65,6 @@ VqvaeTrainJob tiny_job(const test::TempDir& dir, const std::string& motions, int
   return j;
 }
 
-std::string metrics_without_rate(const std::string& path) {
-  // windows_per_s (column 8) is wall-clock; everything else must be bit-identical.
-  std::istringstream in(test::read_bytes(path));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cols;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
-    if (cols.size() > 7) cols[7] = "-";
-    for (const auto& c : cols) out += c + ",";
-    out += "\n";
-  }
-  return out;
-}
-
 TEST(VqvaeWeights, RoundTripAndStrictChecks) {
   test::TempDir dir("vqw");
   save_tiny(dir / "w.safetensors");
@@ -158,7 +143,7 @@ TEST(VqvaeTrain, ResumeAfterStopIsBitIdentical) {
   VqvaeTrainResult rb2 = train_vqvae(part);
   EXPECT_EQ(rb2.first_step, 1501);
   EXPECT_EQ(test::read_bytes(full.weights_path), test::read_bytes(part.weights_path));
-  EXPECT_EQ(metrics_without_rate(full.dir + "/metrics.csv"), metrics_without_rate(part.dir + "/metrics.csv"));
+  EXPECT_EQ(test::metrics_without_rate(full.dir + "/metrics.csv"), test::metrics_without_rate(part.dir + "/metrics.csv"));
   // The checkpoints carry the quantizer EMA state (the reference loses it on resume).
   auto ck = SafetensorsFile::open(part.dir + "/checkpoints/step-003000/model.safetensors");
   EXPECT_NE(ck->find("vqvae.quantizer.code_count"), nullptr);
@@ -315,6 +300,39 @@ TEST(VqvaeImport, MatchesPythonTorchOracleOnFixtureClip) {
   auto ywant = read_npy_f32(dir / "y.npy");
   auto yt = torch::from_blob(ywant.data(), {1, shape[0], shape[1]});
   EXPECT_TRUE(torch::allclose(y, yt, 1e-4, 1e-5)) << (y - yt).abs().max();
+}
+
+// round_trip_distance against the oracle: ||encoder(decoder(codes))_i - codebook[codes_i]||^2
+// in python3-torch, random weights saved with the reference names.
+TEST(MotionDecoder, RoundTripDistanceMatchesPythonTorchOracle) {
+  MG_REQUIRE_PYTHON("torch,numpy");
+  test::TempDir dir("vqrt");
+  const std::string script =
+      "import sys, numpy as np, torch\n"
+      "sys.path.insert(0, '" + test::source_dir() + "/tests/trainer_vqvae')\n"
+      "from vqvae_oracle import *\n"
+      "torch.manual_seed(3)\n"
+      "m = VQVAE(263, nb_code=16, code_dim=8, width=12, depth=3, down_t=2, growth=3).eval()\n"
+      "with torch.no_grad():\n"
+      "    m.quantizer.codebook.copy_(torch.randn(16, 8))\n"
+      "    codes = torch.tensor([[3, 3, 9, 0, 15, 7, 7, 2, 11]])\n"
+      "    z = m.encoder(m.decode(codes).permute(0, 2, 1))[0].t()\n"
+      "    d = ((z - m.quantizer.codebook[codes[0]]) ** 2).sum(1)\n"
+      "save_safetensors('" + (dir / "w.safetensors") + "', reference_state(m))\n"
+      "np.save('" + (dir / "d.npy") + "', d.numpy().astype(np.float64))\n";
+  auto py = test::run_python(script);
+  ASSERT_EQ(py.exit_code, 0) << py.output;
+  MotionDecoder decoder(dir / "w.safetensors", test::tiny_model(), std::vector<float>(263, 0.f),
+                        std::vector<float>(263, 1.f));
+  const std::vector<double> got = decoder.round_trip_distance({3, 3, 9, 0, 15, 7, 7, 2, 11});
+  NpyArray want = read_npy(dir / "d.npy");
+  ASSERT_EQ(int64_t(got.size()), want.size());
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_GT(want.data[i], 0.0) << i;
+    EXPECT_NEAR(got[i], want.data[i], 1e-4 * (1 + want.data[i])) << i;
+  }
+  // Codes outside the codebook are bad input, as decode() says.
+  EXPECT_NE(error_of([&] { decoder.round_trip_distance({3, 16}); }).find("outside"), std::string::npos);
 }
 
 }  // namespace

@@ -31,6 +31,20 @@ MotionsFile fixture_motions() {
   return m;
 }
 
+std::string metrics_without_rate(const std::string& path) {
+  std::istringstream in(read_bytes(path));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cols;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+    if (cols.size() > 7) cols[7] = "-";
+    for (const auto& c : cols) out += c + ",";
+    out += "\n";
+  }
+  return out;
+}
+
 void write_bytes(const std::string& path, const std::string& bytes) {
   std::ofstream f(path, std::ios::binary);
   f.write(bytes.data(), std::streamsize(bytes.size()));

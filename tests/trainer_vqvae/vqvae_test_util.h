@@ -1,6 +1,7 @@
 #pragma once
 // Helpers of the VQ-VAE tests: tiny model sizes, motions.h5 files built from the real
-// fixture clips, and the raw bytes of safetensors files.
+// fixture clips, the raw bytes of safetensors files, and metrics.csv compared across a
+// resume.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -25,6 +26,10 @@ inline VqvaeModelOptions tiny_model() {
 // channels 25x, which a tiny model cannot fit in a short test). Every clip is in train, val
 // and test (the tests check fitting, not generalisation).
 MotionsFile fixture_motions();
+
+// metrics.csv with windows_per_s (column 8, wall-clock) blanked: what a resumed run must
+// reproduce bit for bit.
+std::string metrics_without_rate(const std::string& path);
 
 // Writes `bytes` to `path` verbatim.
 void write_bytes(const std::string& path, const std::string& bytes);

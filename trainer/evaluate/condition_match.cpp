@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "trainer/generate/sample_writer.h"
+
 namespace mg {
 
 namespace {
@@ -22,12 +24,8 @@ bool reproduces_condition(TaskKind task, const std::vector<int64_t>& answer, con
       return starts_with(answer, condition.data(), condition.size());
     case TaskKind::Last:
       return ends_with(answer, condition.data(), condition.size());
-    case TaskKind::Key: {
-      size_t k = 0;
-      for (size_t i = 0; i < answer.size() && k < condition.size(); ++i)
-        if (answer[i] == condition[k]) ++k;
-      return k == condition.size();
-    }
+    case TaskKind::Key:
+      return condition_windows(TaskKind::Key, answer, condition).size() == condition.size();
     case TaskKind::Inbetween: {
       const size_t first = std::min(condition.size(), size_t(init_codes));
       const size_t last = std::min(condition.size() - first, size_t(last_codes));

@@ -11,6 +11,7 @@
 #include "dataprep/tokenizer/tokenizer.h"
 #include "trainer/generate/answer_parser.h"
 #include "trainer/generate/code_grammar.h"
+#include "trainer/generate/key_candidates.h"
 #include "trainer/generate/sample_writer.h"
 #include "trainer/generate/token_generator.h"
 #include "trainer/llama/llama_model.h"
@@ -40,6 +41,23 @@ void validate(const std::vector<PromptSpec>& prompts, int64_t codebook) {
 std::string prompt_text(const PromptSpec& p) {
   std::vector<int16_t> cond(p.condition.begin(), p.condition.end());
   return render_prompt(task_instruction(p.task), task_input(p.task, p.text, cond));
+}
+
+// One answer's text and codes in time order; not yet decoded.
+SampleResult parse_answer(const PromptSpec& prompt, const GeneratedTokens& out, const Tokenizer& tokenizer,
+                          const GenerateJob& job) {
+  SampleResult r;
+  r.prompt = prompt;
+  r.ended = out.ended;
+  r.answer = tokenizer.decode(std::vector<int>(out.tokens.begin(), out.tokens.end()));
+  ParsedAnswer parsed = parse_code_answer(r.answer, job.vqvae.nb_code, job.layouts.of(prompt.task), job.opts.max_codes);
+  r.strict_ok = parsed.strict_ok && r.ended;
+  // A cut-off answer is reported as cut off first (a constrained one can fail only so;
+  // its text may then end in a comma), with the parse failure after it.
+  r.error = r.ended ? parsed.error
+                    : "no EOS within max_new_tokens" + (parsed.strict_ok ? "" : " (" + parsed.error + ")");
+  r.codes = std::move(parsed.codes);
+  return r;
 }
 
 }  // namespace
@@ -94,34 +112,42 @@ std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec
   const bool was_training = impl_->model->is_training();
   impl_->model->eval();
   const Tokenizer& tokenizer = impl_->tokenizer;
-  std::vector<SampleResult> results(prompts.size());
+  // Rows to decode: one per prompt, key_candidates per key prompt (candidate 0 on the
+  // prompt's own stream, so one candidate is the plain answer).
+  std::vector<size_t> first_row;
   std::vector<std::vector<int64_t>> ids;
   std::vector<uint64_t> seeds;
   TokenGenerationOptions gen = impl_->gen;
   for (const PromptSpec& p : prompts) {
-    gen.grammar_start_of.push_back(CodeGrammar::start(job.layouts.of(p.task)));
     std::vector<int64_t> row = {tokenizer.bos_id()};
     for (int t : tokenizer.encode(prompt_text(p))) row.push_back(t);
-    ids.push_back(std::move(row));
-    seeds.push_back(seed_for(job.seed, {p.seed_key}));
+    first_row.push_back(ids.size());
+    const int64_t n = p.task == TaskKind::Key ? job.opts.key_candidates : 1;
+    for (int64_t c = 0; c < n; ++c) {
+      gen.grammar_start_of.push_back(CodeGrammar::start(job.layouts.of(p.task)));
+      ids.push_back(row);
+      seeds.push_back(c == 0 ? seed_for(job.seed, {p.seed_key}) : seed_for(job.seed, {p.seed_key, uint64_t(c)}));
+    }
   }
+  first_row.push_back(ids.size());
   // Continuous batching: batch_size rows decode at once, a finished row's slot goes to
   // the next prompt.
   const auto out = generate_tokens(*impl_->model, ids, seeds, gen, impl_->grammar.get());
+  std::vector<SampleResult> results(prompts.size());
   for (size_t i = 0; i < prompts.size(); ++i) {
-    SampleResult& r = results[i];
-    r.prompt = prompts[i];
-    r.ended = out[i].ended;
-    std::vector<int> toks(out[i].tokens.begin(), out[i].tokens.end());
-    r.answer = tokenizer.decode(toks);
-    ParsedAnswer parsed =
-        parse_code_answer(r.answer, job.vqvae.nb_code, job.layouts.of(r.prompt.task), job.opts.max_codes);
-    r.strict_ok = parsed.strict_ok && r.ended;
-    // A cut-off answer is reported as cut off first (a constrained one can fail only so;
-    // its text may then end in a comma), with the parse failure after it.
-    r.error = r.ended ? parsed.error
-                      : "no EOS within max_new_tokens" + (parsed.strict_ok ? "" : " (" + parsed.error + ")");
-    r.codes = parsed.codes;
+    std::vector<SampleResult> candidates;
+    for (size_t row = first_row[i]; row < first_row[i + 1]; ++row)
+      candidates.push_back(parse_answer(prompts[i], out[row], tokenizer, job));
+    size_t chosen = 0;
+    if (candidates.size() > 1) {
+      std::vector<KeyCandidateScore> scores;
+      for (const SampleResult& c : candidates)
+        scores.push_back(score_key_candidate(c.codes, c.strict_ok, prompts[i].condition, impl_->decoder));
+      chosen = best_key_candidate(scores);
+    }
+    SampleResult& r = results[i] = std::move(candidates[chosen]);
+    r.candidate = int64_t(chosen);
+    r.candidates = int64_t(candidates.size());
     if (!r.codes.empty()) {
       DecodedMotion m = impl_->decoder.decode(r.codes);
       r.features = std::move(m.features);

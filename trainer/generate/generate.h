@@ -53,6 +53,8 @@ struct SampleResult {
   bool strict_ok = false;
   bool ended = false;               // EOS produced
   std::string error;                // strict parse failure reason
+  int64_t candidate = 0;            // which sampled candidate this is (key prompts with
+  int64_t candidates = 1;           // generate.key_candidates > 1), of how many
   std::vector<float> features;      // (4L, D) de-normalized; empty when no codes
   std::vector<float> joints;        // (4L, J, 3)
   std::string dir;                  // where its files are

@@ -21,6 +21,9 @@ struct GenerateOptions {
   int64_t max_new_tokens = 200;
   int64_t max_codes = 49;            // longest answer accepted (196 frames / 4)
   bool constrained = true;           // only tokens that keep the answer a valid code list
+  // Key prompts: sample this many answers and keep the one whose motion holds its keys
+  // best by the VQ-VAE's round trip (docs/method.md#key-candidates); 1 = the plain answer.
+  int64_t key_candidates = 1;
   int64_t batch_size = 16;           // rows decoded at once (continuous batching)
   int64_t seed = 0;                  // 0 = run.seed
   // Launch: like finetune, ranks > 1 re-executes under `<mpirun> -np ranks`; the ranks

@@ -80,6 +80,8 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
   j["answer_order"] = layout_name(job.layouts.of(r.prompt.task));
   j["parsed"] = r.strict_ok;
   j["error"] = r.error;
+  j["candidate"] = r.candidate;
+  j["candidates"] = r.candidates;
   j["frames"] = frames;
   j["motiongpt_version"] = build_version();
   write_file_atomically(dir + "/sample.json", j.dump(2) + "\n");

@@ -1,5 +1,6 @@
 #include "trainer/runtime/kernel_choice.h"
 
+#include <ATen/Parallel.h>
 #include <spdlog/spdlog.h>
 
 #include <fcntl.h>
@@ -113,6 +114,10 @@ std::string kernel_cache_path() {
   return "";
 }
 
+std::string kernel_choice_key(const std::string& op) {
+  return op + "@" + std::to_string(at::get_num_threads()) + "t";
+}
+
 bool use_fast_kernel(const std::string& op, const std::function<KernelTimes()>& measure) {
   if (const char* force = std::getenv("MOTIONGPT_KERNELS"); force && *force) {
     const std::string f = force;
@@ -121,23 +126,26 @@ bool use_fast_kernel(const std::string& op, const std::function<KernelTimes()>& 
     if (f != "auto")
       throw bad_input("MOTIONGPT_KERNELS is '" + f + "'").field("MOTIONGPT_KERNELS").hint("auto | portable | fast");
   }
+  // A path's gain depends on the threads it runs on (Winograd's extra passes pay on 2
+  // threads and cost on 1 on the same CPU), so the verdict is per thread count.
+  const std::string key = kernel_choice_key(op);
   std::lock_guard<std::mutex> lock(choices_mutex());
-  if (auto it = choices().find(op); it != choices().end()) return it->second;
+  if (auto it = choices().find(key); it != choices().end()) return it->second;
   const std::string cpu = cpu_model_name(), path = kernel_cache_path();
   const CacheLock file_lock(path);
   const Json cache = read_cache(path);
-  const int cached = cached_verdict(cache, cpu, op);
+  const int cached = cached_verdict(cache, cpu, key);
   bool fast;
   if (cached >= 0) {
     fast = cached == 1;
   } else {
     const KernelTimes t = measure();
     fast = t.fast_s < kFastKernelMargin * t.portable_s;
-    spdlog::info("kernel choice on {}: {} takes its {} path ({:.3g} ms portable, {:.3g} ms fast){}", cpu, op,
+    spdlog::info("kernel choice on {}: {} takes its {} path ({:.3g} ms portable, {:.3g} ms fast){}", cpu, key,
                 fast ? "fast" : "portable", 1e3 * t.portable_s, 1e3 * t.fast_s, path.empty() ? "" : ", cached in " + path);
-    write_cache(path, cache, cpu, op, t, fast);
+    write_cache(path, cache, cpu, key, t, fast);
   }
-  choices()[op] = fast;
+  choices()[key] = fast;
   return fast;
 }
 

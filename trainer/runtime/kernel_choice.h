@@ -19,8 +19,11 @@ struct KernelTimes {
 // The fast path is taken when it is at least this much faster than the portable one.
 constexpr double kFastKernelMargin = 0.95;
 
+// The cache's name of `op` at the process's thread count: "decode_gemv/1@2t".
+std::string kernel_choice_key(const std::string& op);
+
 // Whether operation `op` (a name with a version, e.g. "decode_gemv/1": bump it when a
-// path changes) takes its fast path on this CPU. `measure` runs only when neither the
+// path changes) takes its fast path on this CPU at the process's thread count. `measure` runs only when neither the
 // override nor the cache decides; the verdict is remembered for the process. A cache
 // that cannot be read or parsed is logged (naming the file) and rewritten.
 bool use_fast_kernel(const std::string& op, const std::function<KernelTimes()>& measure);

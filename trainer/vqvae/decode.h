@@ -32,6 +32,11 @@ class MotionDecoder {
   // Codes (each in [0, nb_code), at least one) -> motion; mg::Error (BadInput) naming
   // `field` and the index of a code out of range.
   DecodedMotion decode(const std::vector<int64_t>& codes, const std::string& field = "codes") const;
+  // The round trip codes -> decoder -> encoder: per code position i, the squared
+  // distance between the encoder's latent of the decoded motion there and codebook
+  // vector codes[i] (0 where the motion holds that code's pose as the encoder sees it).
+  // Codes as decode() checks them.
+  std::vector<double> round_trip_distance(const std::vector<int64_t>& codes) const;
   int feature_dim() const;
   int nb_code() const;
 

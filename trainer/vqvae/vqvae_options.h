@@ -47,8 +47,10 @@ struct VqvaeTrainOptions {
   std::string vel_loss = "velocity";
   // "winograd": the k3 convolutions train through winograd_conv1d (1.5x fewer
   // multiplications, float32 rounding differs from torch::conv1d's); "direct":
-  // torch::conv1d throughout. Evaluation and tokenizing are direct either way.
-  std::string conv_algorithm = "winograd";
+  // torch::conv1d throughout; "auto": winograd where it is faster on this CPU (the
+  // per-CPU kernel choice; it does not pay on every CPU). A resume keeps the path its
+  // checkpoint records. Evaluation and tokenizing are direct either way.
+  std::string conv_algorithm = "auto";
   int log_every = 200;        // metrics.csv row + progress status
   int val_every = 1000;       // validation on the val split (0 = only at the end)
   int val_max_clips = 256;    // val clips used (first ones in split order; 0 = all)

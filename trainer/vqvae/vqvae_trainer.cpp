@@ -5,8 +5,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <optional>
+#include <utility>
 
 #include "checkpoints/store/checkpoint_store.h"
 #include "core/atomic_file.h"
@@ -19,6 +22,7 @@
 #include "dataprep/motion/recovery.h"
 #include "trainer/runtime/compute_threads.h"
 #include "trainer/runtime/device.h"
+#include "trainer/runtime/kernel_choice.h"
 #include "trainer/training/adamw.h"
 #include "trainer/training/lr_schedule.h"
 #include "trainer/training/metrics_csv.h"
@@ -28,6 +32,7 @@
 #include "dataprep/motion/normalization.h"
 #include "trainer/vqvae/vqvae_model.h"
 #include "trainer/vqvae/vqvae_weights.h"
+#include "trainer/vqvae/winograd_conv1d.h"
 #include "trainer/training/window_sampler.h"
 
 namespace mg {
@@ -165,26 +170,86 @@ VqvaeValMetrics validate(Vqvae& model, const TrainData& d, const torch::Device& 
   return v;
 }
 
-// The checkpoint `resume` asks for, restored into model + optimizer; its state, or a
-// fresh state (step 0).
-TrainerState restore(const VqvaeTrainJob& job, const CheckpointStore& store, const std::string& fingerprint,
-                     Vqvae& model, AdamW& opt) {
-  TrainerState fresh;
-  fresh.recipe = kRecipe;
-  fresh.fingerprint = fingerprint;
+// The model.safetensors metadata key of a checkpoint that records the convolution path
+// the run trained with ("winograd" | "direct").
+constexpr const char* kConvAlgorithmKey = "conv_algorithm";
+
+// A resumed checkpoint: its state, and the path it trained with ("" when it predates the
+// record).
+struct Restored {
+  TrainerState state;
+  std::string dir;             // "" for a fresh start
+  std::string conv_algorithm;
+};
+
+// The checkpoint `resume` asks for, restored into model + optimizer, or a fresh state
+// (step 0).
+Restored restore(const VqvaeTrainJob& job, const CheckpointStore& store, const std::string& fingerprint,
+                 Vqvae& model, AdamW& opt) {
+  Restored r;
+  r.state.recipe = kRecipe;
+  r.state.fingerprint = fingerprint;
   const std::optional<std::string> dir =
       choose_checkpoint(parse_resume_policy(job.opts.train.resume, "vqvae.train.resume"), store, "vqvae.train.resume");
-  if (!dir) return fresh;
+  if (!dir) return r;
   const std::string state_path = *dir + "/trainer_state.json";
-  TrainerState st = TrainerState::from_json(read_file(state_path), state_path);
-  check_resumable(st, kRecipe, fingerprint, job.opts.train.allow_resume_mismatch, *dir, "vqvae.train.resume");
-  load_model_state(model, *dir + "/model.safetensors");
+  r.state = TrainerState::from_json(read_file(state_path), state_path);
+  check_resumable(r.state, kRecipe, fingerprint, job.opts.train.allow_resume_mismatch, *dir, "vqvae.train.resume");
+  const std::string model_path = *dir + "/model.safetensors";
+  const std::map<std::string, std::string> meta = load_model_state(model, model_path);
+  if (auto it = meta.find(kConvAlgorithmKey); it != meta.end()) {
+    if (it->second != "winograd" && it->second != "direct")
+      throw bad_input("conv_algorithm '" + it->second + "' is neither winograd nor direct")
+          .file(model_path).field(kConvAlgorithmKey);
+    r.conv_algorithm = it->second;
+  }
   opt.load(*dir + "/optimizer.safetensors");
-  if (opt.steps_taken() != st.step)
+  if (opt.steps_taken() != r.state.step)
     throw bad_input("optimizer steps differ from trainer_state.json").file(*dir + "/optimizer.safetensors");
-  spdlog::info("vqvae-train: resumed from {} (step {})", *dir, st.step);
-  st.fingerprint = fingerprint;
-  return st;
+  spdlog::info("vqvae-train: resumed from {} (step {})", *dir, r.state.step);
+  r.state.fingerprint = fingerprint;
+  r.dir = *dir;
+  return r;
+}
+
+// What vqvae.train.conv_algorithm resolves to on this machine, with the reason.
+std::pair<std::string, std::string> configured_conv_algorithm(const VqvaeTrainOptions& t, const torch::Device& dev) {
+  if (t.conv_algorithm != "auto") return {t.conv_algorithm, "vqvae.train.conv_algorithm: " + t.conv_algorithm};
+  if (!dev.is_cpu()) return {"direct", "conv_algorithm auto on " + dev.str() + ": winograd_conv1d runs on CPUs only"};
+  const std::string algo = winograd_training_pays() ? "winograd" : "direct";
+  const char* force = std::getenv("MOTIONGPT_KERNELS");
+  if (force && *force && std::string(force) != "auto")
+    return {algo, std::string("conv_algorithm auto, MOTIONGPT_KERNELS=") + force};
+  const std::string cache = kernel_cache_path();
+  return {algo, "conv_algorithm auto: the per-CPU kernel choice for " + cpu_model_name() +
+                    (cache.empty() ? ", not cached" : ", cache " + cache)};
+}
+
+// The path the run trains with: a resumed checkpoint's record wins over "auto", since the
+// two paths round differently and the kernel choice may differ on this CPU.
+std::string conv_algorithm_for(const VqvaeTrainJob& job, const torch::Device& dev, const Restored& r) {
+  const auto [now, why] = configured_conv_algorithm(job.opts.train, dev);
+  std::string algo = now, reason = why;
+  if (!r.dir.empty() && r.conv_algorithm.empty()) {
+    spdlog::warn("vqvae-train: {} does not record its conv_algorithm (an older checkpoint): resuming with the "
+                 "configured path, exact only if the run trained with it", r.dir);
+  } else if (!r.dir.empty() && job.opts.train.conv_algorithm == "auto") {
+    algo = r.conv_algorithm;
+    reason = "kept from " + r.dir + (algo == now ? "" : "; auto would take " + now + " here: " + why);
+  } else if (!r.dir.empty() && r.conv_algorithm != now) {
+    // The resume fingerprint leaves the setting out (the record keeps "auto" exact), so
+    // a forced change of path is refused here, as any other changed setting is.
+    if (!job.opts.train.allow_resume_mismatch)
+      throw bad_input(r.dir + " trained with conv_algorithm " + r.conv_algorithm + ", the config forces " + now +
+                      ": the continuation would not be exact")
+          .field("vqvae.train.conv_algorithm")
+          .hint("use auto (keeps the recorded path), or vqvae.train.allow_resume_mismatch: true");
+    spdlog::warn("vqvae-train: {} trained with {}, this run forces {}: the continuation is not exact", r.dir,
+                 r.conv_algorithm, now);
+  }
+  spdlog::info("vqvae-train: k3 convolutions train through {} ({})",
+               algo == "winograd" ? "winograd_conv1d" : "torch::conv1d", reason);
+  return algo;
 }
 
 VqvaeValMetrics val_from(const std::map<std::string, double>& last) {
@@ -223,7 +288,6 @@ VqvaeTrainResult train_vqvae(const VqvaeTrainJob& job) {
   Vqvae model(d.m.feature_dim, job.opts.model);
   model->to(dev);
   model->train();
-  set_winograd(model, t.conv_algorithm == "winograd");
   std::vector<std::pair<std::string, torch::Tensor>> params;
   for (const auto& p : model->named_parameters()) params.emplace_back("vqvae." + p.key(), p.value());
   AdamW opt(params, {t.beta1, t.beta2, t.eps, t.weight_decay});
@@ -232,7 +296,10 @@ VqvaeTrainResult train_vqvae(const VqvaeTrainJob& job) {
   make_dirs(job.dir);
   CheckpointStore store(job.dir + "/checkpoints", t.keep_checkpoints);
   VqvaeTrainResult res;
-  TrainerState state = restore(job, store, fp, model, opt);
+  Restored restored = restore(job, store, fp, model, opt);
+  TrainerState& state = restored.state;
+  const std::string conv_algorithm = conv_algorithm_for(job, dev, restored);
+  set_winograd(model, conv_algorithm == "winograd");
   const int64_t start = state.step;
   res.first_step = start + 1;
   res.last_step = start;
@@ -244,7 +311,7 @@ VqvaeTrainResult train_vqvae(const VqvaeTrainJob& job) {
   const int64_t last = job.stop_after > 0 ? std::min<int64_t>(job.stop_after, t.steps) : t.steps;
   auto save = [&](int64_t step) {
     store.save(step, [&](const std::string& dir) {
-      save_model_state(model, dir + "/model.safetensors");
+      save_model_state(model, dir + "/model.safetensors", {{kConvAlgorithmKey, conv_algorithm}});
       opt.save(dir + "/optimizer.safetensors");
       write_file_atomically(dir + "/trainer_state.json", state.to_json());
     });

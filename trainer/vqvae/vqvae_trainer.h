@@ -15,6 +15,8 @@
 // stream is consumed after model initialisation, so restoring weights, quantizer EMA
 // state, AdamW moments and the step makes the continuation bit-identical (CPU, same
 // thread count) to a run that never stopped. There is no global torch RNG state to save.
+// The k3 convolutions' path (vqvae.train.conv_algorithm, "auto" resolved per CPU) is
+// recorded in each checkpoint and kept on resume: the two paths round differently.
 #include <cstdint>
 #include <string>
 

@@ -117,7 +117,7 @@ void save_reference_weights(Vqvae& model, const std::string& path,
   w.write(path);
 }
 
-void save_model_state(Vqvae& model, const std::string& path) {
+void save_model_state(Vqvae& model, const std::string& path, const std::map<std::string, std::string>& metadata) {
   SafetensorsWriter w;
   WriterTensors keep;
   add_reference(w, keep, model);
@@ -126,10 +126,11 @@ void save_model_state(Vqvae& model, const std::string& path) {
   keep.add(w, names[0], q.code_sum);
   keep.add(w, names[1], q.code_count);
   keep.add(w, names[2], torch::full({1}, q.initialized ? 1.0f : 0.0f));
+  for (const auto& [k, v] : metadata) w.set_metadata(k, v);
   w.write(path);
 }
 
-void load_model_state(Vqvae& model, const std::string& path) {
+std::map<std::string, std::string> load_model_state(Vqvae& model, const std::string& path) {
   auto file = SafetensorsFile::open(path);
   WeightMatch m = match_weights(*file, model, quantizer_state_names());
   for (const auto& n : quantizer_state_names())
@@ -143,6 +144,7 @@ void load_model_state(Vqvae& model, const std::string& path) {
   auto flag = torch::zeros({1});
   copy_tensor(*file, names[2], flag);
   q.initialized = flag.item<float>() != 0.0f;
+  return file->metadata();
 }
 
 }  // namespace mg

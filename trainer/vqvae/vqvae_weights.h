@@ -45,9 +45,10 @@ Vqvae load_vqvae(const std::string& path, const VqvaeModelOptions& opts,
 void save_reference_weights(Vqvae& model, const std::string& path,
                             const std::map<std::string, std::string>& metadata);
 
-// Checkpoint form: reference tensors + quantizer EMA state (so resume does not reset it).
-void save_model_state(Vqvae& model, const std::string& path);
-void load_model_state(Vqvae& model, const std::string& path);
+// Checkpoint form: reference tensors + quantizer EMA state (so resume does not reset it),
+// with the trainer's `metadata`; loading returns the file's metadata.
+void save_model_state(Vqvae& model, const std::string& path, const std::map<std::string, std::string>& metadata);
+std::map<std::string, std::string> load_model_state(Vqvae& model, const std::string& path);
 
 // Copies one F32 tensor of `file` into `dst` (same shape), on dst's device.
 void copy_tensor(const SafetensorsFile& file, const std::string& name, torch::Tensor dst);

@@ -4,10 +4,13 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#include "trainer/runtime/kernel_choice.h"
 
 // The transforms are short fixed-size matrix applications vectorised over tiles; -O2's
 // "very cheap" vectoriser leaves loops with a runtime trip count scalar.
@@ -511,6 +514,47 @@ torch::Tensor winograd_conv1d(const torch::Tensor& x, const torch::Tensor& weigh
   // Custom functions take no undefined tensors: "no bias" travels as an empty one.
   const auto b = bias.defined() ? bias : torch::empty({0}, x.options());
   return WinogradConv1dFn::apply(x, weight, b, dilation, upsample2, int64_t(m));
+}
+
+bool winograd_training_pays() {
+  return use_fast_kernel("vqvae_winograd/1", [] {
+    torch::AutoGradMode grad(true);
+    // The paper VQ-VAE's first residual stack (width 512, dilations 9, 3, 1, a 64-frame
+    // window at half rate) at its training batch of 32, whatever the model trained: the
+    // verdict is one per CPU model, and a unit test's tiny model must not decide it (at
+    // batch 4 the per-call overhead dominates and the verdict contradicts the full
+    // training step's). Constant operands: the time does not depend on the values, and
+    // drawing them would move the global generator, so that a run's weights would depend
+    // on whether the cache existed.
+    const int64_t n = 32, c = 512, t = 32, dilations[] = {9, 3, 1};
+    const torch::Tensor x = torch::full({n, c, t}, 0.5).requires_grad_();
+    std::vector<torch::Tensor> w, b;
+    for (int i = 0; i < 3; ++i) {
+      w.push_back(torch::full({c, c, 3}, 1.0 / double(3 * c)).requires_grad_());
+      b.push_back(torch::full({c}, 0.01).requires_grad_());
+    }
+    const auto best = [&](bool winograd) {
+      const auto step = [&] {
+        torch::Tensor y = x;
+        for (int i = 0; i < 3; ++i)
+          y = winograd ? winograd_conv1d(y, w[i], b[i], dilations[i])
+                       : torch::conv1d(y, w[i], b[i], 1, dilations[i], dilations[i]);
+        y.sum().backward();
+      };
+      step();
+      double s = 1e30;
+      for (int i = 0; i < 3; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        step();
+        s = std::min(s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+      return s;
+    };
+    KernelTimes k;
+    k.portable_s = best(false);
+    k.fast_s = best(true);
+    return k;
+  });
 }
 
 }  // namespace mg

@@ -62,4 +62,10 @@ int winograd_pick_tile(int64_t t, int64_t dilation);
 int64_t conv1d_k3_direct_macs(int64_t t);
 int64_t conv1d_k3_winograd_macs(int64_t t, int64_t dilation, int m);
 
+// Whether training through winograd_conv1d beats torch::conv1d on this CPU: the
+// per-CPU kernel choice "vqvae_winograd/1" (trainer/runtime/kernel_choice.h), timed on
+// one forward + backward of a paper-size residual stack and cached per CPU model. The
+// two paths round differently, so a run must keep the path it started with.
+bool winograd_training_pays();
+
 }  // namespace mg
