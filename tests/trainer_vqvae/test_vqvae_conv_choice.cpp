@@ -29,26 +29,6 @@ namespace mg {
 namespace {
 namespace fs = std::filesystem;
 
-// Sets an environment variable for the scope, restoring the previous value after.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const std::string& value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old, had_ = true;
-    ::setenv(name, value.c_str(), 1);
-  }
-  ~ScopedEnv() {
-    if (had_) ::setenv(name_, old_.c_str(), 1);
-    else ::unsetenv(name_);
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  const char* name_;
-  std::string old_;
-  bool had_ = false;
-};
-
 // What the default logger writes during the scope.
 class LogCapture {
  public:
@@ -77,8 +57,8 @@ class VqvaeConvChoice : public ::testing::Test {
     reset_kernel_choices();
   }
   test::TempDir tmp_{"vqcc"};
-  ScopedEnv cache_{"MOTIONGPT_KERNEL_CACHE", tmp_ / "kernels.json"};
-  ScopedEnv kernels_{"MOTIONGPT_KERNELS", "auto"};
+  test::ScopedEnv cache_{"MOTIONGPT_KERNEL_CACHE", tmp_ / "kernels.json"};
+  test::ScopedEnv kernels_{"MOTIONGPT_KERNELS", "auto"};
 };
 
 VqvaeTrainJob short_job(const std::string& dir, const std::string& motions) {
@@ -210,13 +190,9 @@ TEST_F(VqvaeConvChoice, CheckpointWithoutTheRecordResumesWithTheConfiguredPath) 
   const std::string ck = part.dir + "/checkpoints/step-000020";
   part.stop_after = 0;
   rewrite_model_metadata(ck, 20, {{"conv_algorithm", "fft"}});
-  try {
-    train_vqvae(part);
-    ADD_FAILURE() << "an unknown conv_algorithm record was taken";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(ck + "/model.safetensors"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("conv_algorithm"), std::string::npos) << e.what();
-  }
+  std::string e = test::error_of([&] { train_vqvae(part); });
+  EXPECT_NE(e.find(ck + "/model.safetensors"), std::string::npos) << e;
+  EXPECT_NE(e.find("conv_algorithm"), std::string::npos) << e;
   rewrite_model_metadata(ck, 20, {});
   force("portable");
   LogCapture log;
@@ -237,13 +213,9 @@ TEST_F(VqvaeConvChoice, AForcedChangeOfPathOnResumeIsRefused) {
   train_vqvae(part);
   part.stop_after = 0;
   part.opts.train.conv_algorithm = "direct";
-  try {
-    train_vqvae(part);
-    ADD_FAILURE() << "a forced change of path was resumed";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("vqvae.train.conv_algorithm"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("trained with conv_algorithm winograd"), std::string::npos) << e.what();
-  }
+  const std::string e = test::error_of([&] { train_vqvae(part); });
+  EXPECT_NE(e.find("vqvae.train.conv_algorithm"), std::string::npos) << e;
+  EXPECT_NE(e.find("trained with conv_algorithm winograd"), std::string::npos) << e;
   part.opts.train.allow_resume_mismatch = true;
   EXPECT_EQ(train_vqvae(part).first_step, 21);
   EXPECT_EQ(checkpoint_conv_algorithm(part, 40), "direct");

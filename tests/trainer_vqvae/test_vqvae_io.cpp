@@ -25,17 +25,6 @@ namespace mg {
 namespace {
 namespace fs = std::filesystem;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.exit_code(), 2) << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "no mg::Error thrown";
-  return "";
-}
-
 void save_tiny(const std::string& path, int dim = 263) {
   torch::manual_seed(5);
   Vqvae m(dim, test::tiny_model());
@@ -73,7 +62,7 @@ TEST(VqvaeWeights, RoundTripAndStrictChecks) {
   // Wrong config sizes: every mismatch is named.
   VqvaeModelOptions wide = test::tiny_model();
   wide.width = 16;
-  std::string e = error_of([&] { load_vqvae(dir / "w.safetensors", wide, torch::kCPU); });
+  std::string e = test::error_of([&] { load_vqvae(dir / "w.safetensors", wide, torch::kCPU); });
   EXPECT_NE(e.find("wrong shape"), std::string::npos) << e;
   EXPECT_NE(e.find("vqvae.encoder.model.0.weight"), std::string::npos) << e;
   // A missing tensor, and an unexpected one.
@@ -84,11 +73,11 @@ TEST(VqvaeWeights, RoundTripAndStrictChecks) {
   float extra = 1;
   w.add("vqvae.extra", DType::F32, {1}, &extra, 4);
   w.write(dir / "bad.safetensors");
-  e = error_of([&] { load_vqvae(dir / "bad.safetensors", test::tiny_model(), torch::kCPU); });
+  e = test::error_of([&] { load_vqvae(dir / "bad.safetensors", test::tiny_model(), torch::kCPU); });
   EXPECT_NE(e.find("missing: vqvae.decoder.model.4.bias"), std::string::npos) << e;
   EXPECT_NE(e.find("unexpected: vqvae.extra"), std::string::npos) << e;
   // vqvae-import refuses it and writes nothing.
-  e = error_of([&] { import_vqvae(dir / "bad.safetensors", dir / "out.safetensors", test::tiny_model()); });
+  e = test::error_of([&] { import_vqvae(dir / "bad.safetensors", dir / "out.safetensors", test::tiny_model()); });
   EXPECT_FALSE(fs::exists(dir / "out.safetensors"));
   ImportReport r = import_vqvae(dir / "w.safetensors", dir / "out.safetensors", test::tiny_model());
   EXPECT_EQ(r.tensors, 67);
@@ -118,7 +107,7 @@ TEST(VqvaeWeights, CorruptSafetensorsHeadersAreClearErrors) {
            {"offsets", outside}}) {
     const std::string path = dir / (name + ".safetensors");
     test::write_bytes(path, bytes);
-    std::string e = error_of([&] { load_vqvae(path, test::tiny_model(), torch::kCPU); });
+    std::string e = test::error_of([&] { load_vqvae(path, test::tiny_model(), torch::kCPU); });
     EXPECT_NE(e.find(path), std::string::npos) << name << ": " << e;
   }
 }
@@ -150,7 +139,7 @@ TEST(VqvaeTrain, ResumeAfterStopIsBitIdentical) {
   // A changed setting (the stage's fingerprint line) is refused, naming it, instead of
   // silently continued; the CLI test changes the config itself.
   part.fingerprint = "vqvae.train.lr: 0.0005\n";
-  std::string e = error_of([&] { train_vqvae(part); });
+  std::string e = test::error_of([&] { train_vqvae(part); });
   EXPECT_NE(e.find("settings changed"), std::string::npos) << e;
   EXPECT_NE(e.find("vqvae.train.lr: 0.0005"), std::string::npos) << e;
 }
@@ -238,7 +227,7 @@ TEST(VqvaeTokenize, BadInputNamesTheProblemAndWritesNothing) {
   job.weights_path = dir / "w251.safetensors";
   job.output_path = dir / "codes.h5";
   job.model = test::tiny_model();
-  std::string e = error_of([&] { run_tokenize(job); });
+  std::string e = test::error_of([&] { run_tokenize(job); });
   EXPECT_NE(e.find("251"), std::string::npos) << e;
   EXPECT_NE(e.find("feature_dim"), std::string::npos) << e;
   // A zero std entry.
@@ -247,7 +236,7 @@ TEST(VqvaeTokenize, BadInputNamesTheProblemAndWritesNothing) {
   save_tiny(dir / "w.safetensors");
   job.weights_path = dir / "w.safetensors";
   job.motions_path = dir / "zero_std.h5";
-  e = error_of([&] { run_tokenize(job); });
+  e = test::error_of([&] { run_tokenize(job); });
   EXPECT_NE(e.find("/std"), std::string::npos) << e;
   // No /mean at all (deleted with h5py).
   MG_REQUIRE_PYTHON("h5py");
@@ -255,7 +244,7 @@ TEST(VqvaeTokenize, BadInputNamesTheProblemAndWritesNothing) {
   auto py = test::run_python("import h5py\nf = h5py.File('" + (dir / "no_mean.h5") + "', 'a')\ndel f['mean']\n");
   ASSERT_EQ(py.exit_code, 0) << py.output;
   job.motions_path = dir / "no_mean.h5";
-  e = error_of([&] { run_tokenize(job); });
+  e = test::error_of([&] { run_tokenize(job); });
   EXPECT_NE(e.find("mean"), std::string::npos) << e;
   for (const auto& entry : fs::directory_iterator(dir.path()))
     EXPECT_EQ(entry.path().string().find("codes"), std::string::npos) << entry.path();
@@ -332,7 +321,7 @@ TEST(MotionDecoder, RoundTripDistanceMatchesPythonTorchOracle) {
     EXPECT_NEAR(got[i], want.data[i], 1e-4 * (1 + want.data[i])) << i;
   }
   // Codes outside the codebook are bad input, as decode() says.
-  EXPECT_NE(error_of([&] { decoder.round_trip_distance({3, 16}); }).find("outside"), std::string::npos);
+  EXPECT_NE(test::error_of([&] { decoder.round_trip_distance({3, 16}); }).find("outside"), std::string::npos);
 }
 
 }  // namespace
