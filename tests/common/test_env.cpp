@@ -11,8 +11,21 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/error.h"
+
 namespace mg::test {
 namespace fs = std::filesystem;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), 2) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "no mg::Error thrown";
+  return "";
+}
 
 std::string fixtures_dir() {
   const char* env = std::getenv("MOTIONGPT_FIXTURES");

@@ -5,10 +5,15 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace mg::test {
+
+// The message of the mg::Error for bad input (exit code 2) that `f` throws; a test
+// failure when it throws none.
+std::string error_of(const std::function<void()>& f);
 
 // Sets an environment variable for the scope, restoring the previous value after.
 class ScopedEnv {

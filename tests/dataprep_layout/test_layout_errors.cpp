@@ -20,16 +20,6 @@ namespace {
 
 void put(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.exit_code(), 2) << e.what();
-    return e.what();
-  }
-  return "(no error)";
-}
-
 #define EXPECT_CONTAINS(hay, needle) EXPECT_NE(std::string(hay).find(needle), std::string::npos) << (hay)
 
 TEST(CaptionFile, ParsesFieldsSpansAndNan) {
@@ -57,14 +47,14 @@ TEST(CaptionFile, RowSpansTruncateAndClamp) {
 TEST(CaptionFile, MissingFieldsNameFileAndLine) {
   test::TempDir dir("layout");
   put(dir / "000001.txt", "a person walks.#a/DET#0.0#0.0\n\nsecond line without spans#tok\n");
-  std::string e = error_of([&] { read_caption_file(dir / "000001.txt"); });
+  std::string e = test::error_of([&] { read_caption_file(dir / "000001.txt"); });
   EXPECT_CONTAINS(e, "000001.txt: row 3: expected 4 '#'-separated fields (caption#tokens#start#end), got 2");
-  EXPECT_CONTAINS(error_of([] { parse_caption_line("a#b#zero#0.0", "f.txt", 9); }),
+  EXPECT_CONTAINS(test::error_of([] { parse_caption_line("a#b#zero#0.0", "f.txt", 9); }),
                   "f.txt: start: row 9: 'zero' is not a number of seconds");
-  EXPECT_CONTAINS(error_of([] { parse_caption_line("a#b#0.0#-1", "f.txt", 2); }), "f.txt: end: row 2:");
-  EXPECT_CONTAINS(error_of([] { parse_caption_line(" #b#0.0#0.0", "f.txt", 4); }),
+  EXPECT_CONTAINS(test::error_of([] { parse_caption_line("a#b#0.0#-1", "f.txt", 2); }), "f.txt: end: row 2:");
+  EXPECT_CONTAINS(test::error_of([] { parse_caption_line(" #b#0.0#0.0", "f.txt", 4); }),
                   "f.txt: caption: row 4: empty caption");
-  EXPECT_CONTAINS(error_of([] { parse_caption_line("a#b#c#0.0#0.0", "f.txt", 1); }), "got 5");
+  EXPECT_CONTAINS(test::error_of([] { parse_caption_line("a#b#c#0.0#0.0", "f.txt", 1); }), "got 5");
 }
 
 TEST(SplitLists, ToleratesCrlfAndBlankLines) {
@@ -76,14 +66,14 @@ TEST(SplitLists, ToleratesCrlfAndBlankLines) {
 TEST(SplitLists, RejectsDuplicatesOverlapsBadIdsAndMissingLists) {
   test::TempDir dir("layout");
   put(dir / "train.txt", "000001\n000002\n000001\n");
-  EXPECT_CONTAINS(error_of([&] { read_id_list(dir / "train.txt"); }), "train.txt: row 3: id '000001' is listed twice");
+  EXPECT_CONTAINS(test::error_of([&] { read_id_list(dir / "train.txt"); }), "train.txt: row 3: id '000001' is listed twice");
   put(dir / "train.txt", "000001\n000 002\n");
-  EXPECT_CONTAINS(error_of([&] { read_id_list(dir / "train.txt"); }), "row 2: '000 002' is not a clip id");
+  EXPECT_CONTAINS(test::error_of([&] { read_id_list(dir / "train.txt"); }), "row 2: '000 002' is not a clip id");
   put(dir / "train.txt", "000001\n000002\n");
   put(dir / "val.txt", "000003\n");
-  EXPECT_CONTAINS(error_of([&] { read_split_lists(dir.path()); }), "test.txt: missing split list");
+  EXPECT_CONTAINS(test::error_of([&] { read_split_lists(dir.path()); }), "test.txt: missing split list");
   put(dir / "test.txt", "000002\n");
-  EXPECT_CONTAINS(error_of([&] { read_split_lists(dir.path()); }),
+  EXPECT_CONTAINS(test::error_of([&] { read_split_lists(dir.path()); }),
                   "test.txt: id '000002' is in both train.txt and test.txt");
 }
 
@@ -96,14 +86,14 @@ TEST(FileProbe, TellsMissingFromUnreadable) {
   EXPECT_EQ(probe_file(dir / "absent.npy").state, FilePresence::Missing);
   EXPECT_EQ(probe_file(dir / "dir.npy").state, FilePresence::Unreadable);
   EXPECT_EQ(probe_file(dir / "dangling.npy").reason, "dangling symlink");
-  EXPECT_CONTAINS(error_of([&] { require_readable_file(dir / "dir.npy"); }), "dir.npy: cannot be read: is a directory");
-  EXPECT_CONTAINS(error_of([&] { list_ids_with_extension(dir.path(), ".npy"); }), "cannot be read");
+  EXPECT_CONTAINS(test::error_of([&] { require_readable_file(dir / "dir.npy"); }), "dir.npy: cannot be read: is a directory");
+  EXPECT_CONTAINS(test::error_of([&] { list_ids_with_extension(dir.path(), ".npy"); }), "cannot be read");
   std::filesystem::remove(dir / "dir.npy");
   std::filesystem::remove(dir / "dangling.npy");
   put(dir / "b.npy", "y");
   put(dir / "notes.txt", "z");
   EXPECT_EQ(list_ids_with_extension(dir.path(), ".npy"), (std::vector<std::string>{"b", "ok"}));
-  EXPECT_CONTAINS(error_of([&] { list_ids_with_extension(dir / "none", ".npy"); }), "no such folder");
+  EXPECT_CONTAINS(test::error_of([&] { list_ids_with_extension(dir / "none", ".npy"); }), "no such folder");
 }
 
 TEST(KitAnnotations, SpansAndErrors) {
@@ -117,12 +107,12 @@ TEST(KitAnnotations, SpansAndErrors) {
   EXPECT_EQ(a.at("00001").captions[1].start, 1.0);
   EXPECT_EQ(a.at("00001").captions[1].end, 2.0);
   put(dir / "b.json", R"({"00001": {"path": "p", "duration": 3.0, "annotations": [{"text": "x", "start": 2.0, "end": 1.0}]}})");
-  EXPECT_CONTAINS(error_of([&] { read_kit_annotations(dir / "b.json"); }), "b.json: 00001.annotations[0]:");
+  EXPECT_CONTAINS(test::error_of([&] { read_kit_annotations(dir / "b.json"); }), "b.json: 00001.annotations[0]:");
   put(dir / "c.json", R"({"00001": {"path": "p", "annotations": []}})");
-  EXPECT_CONTAINS(error_of([&] { read_kit_annotations(dir / "c.json"); }), "c.json");
-  EXPECT_CONTAINS(error_of([&] { read_kit_annotations(dir / "c.json"); }), "duration");
+  EXPECT_CONTAINS(test::error_of([&] { read_kit_annotations(dir / "c.json"); }), "c.json");
+  EXPECT_CONTAINS(test::error_of([&] { read_kit_annotations(dir / "c.json"); }), "duration");
   put(dir / "d.json", R"({"00001": )");
-  EXPECT_CONTAINS(error_of([&] { read_kit_annotations(dir / "d.json"); }), "d.json");
+  EXPECT_CONTAINS(test::error_of([&] { read_kit_annotations(dir / "d.json"); }), "d.json");
 }
 
 }  // namespace

@@ -84,6 +84,17 @@ VqvaeTrainJob short_job(const std::string& dir, const std::string& motions) {
   return j;
 }
 
+// A short_job in `dir` "killed" after step 30 (its last checkpoint: 20), on the fixture
+// motions written under `tmp`, ready to resume.
+VqvaeTrainJob stopped_run(const std::string& dir, const test::TempDir& tmp) {
+  write_motions(tmp / "motions.h5", test::fixture_motions());
+  VqvaeTrainJob part = short_job(dir, tmp / "motions.h5");
+  part.stop_after = 30;
+  train_vqvae(part);
+  part.stop_after = 0;
+  return part;
+}
+
 std::string checkpoint_conv_algorithm(const VqvaeTrainJob& j, int step) {
   const std::string name = "step-" + std::string(6 - std::to_string(step).size(), '0') + std::to_string(step);
   const auto meta = SafetensorsFile::open(j.dir + "/checkpoints/" + name + "/model.safetensors")->metadata();
@@ -182,13 +193,9 @@ void rewrite_model_metadata(const std::string& dir, int64_t step, const std::map
 // records it from then on); a record that is neither path is refused, naming it.
 TEST_F(VqvaeConvChoice, CheckpointWithoutTheRecordResumesWithTheConfiguredPath) {
   MG_REQUIRE_FIXTURES();
-  write_motions(tmp_ / "motions.h5", test::fixture_motions());
   force("fast");
-  VqvaeTrainJob part = short_job(tmp_ / "old", tmp_ / "motions.h5");
-  part.stop_after = 30;
-  train_vqvae(part);
+  VqvaeTrainJob part = stopped_run(tmp_ / "old", tmp_);
   const std::string ck = part.dir + "/checkpoints/step-000020";
-  part.stop_after = 0;
   rewrite_model_metadata(ck, 20, {{"conv_algorithm", "fft"}});
   std::string e = test::error_of([&] { train_vqvae(part); });
   EXPECT_NE(e.find(ck + "/model.safetensors"), std::string::npos) << e;
@@ -206,12 +213,8 @@ TEST_F(VqvaeConvChoice, CheckpointWithoutTheRecordResumesWithTheConfiguredPath) 
 // (the resume fingerprint leaves the setting to the record), unless mismatches are allowed.
 TEST_F(VqvaeConvChoice, AForcedChangeOfPathOnResumeIsRefused) {
   MG_REQUIRE_FIXTURES();
-  write_motions(tmp_ / "motions.h5", test::fixture_motions());
   force("fast");
-  VqvaeTrainJob part = short_job(tmp_ / "forced", tmp_ / "motions.h5");
-  part.stop_after = 30;
-  train_vqvae(part);
-  part.stop_after = 0;
+  VqvaeTrainJob part = stopped_run(tmp_ / "forced", tmp_);
   part.opts.train.conv_algorithm = "direct";
   const std::string e = test::error_of([&] { train_vqvae(part); });
   EXPECT_NE(e.find("vqvae.train.conv_algorithm"), std::string::npos) << e;

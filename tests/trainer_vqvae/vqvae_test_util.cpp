@@ -3,24 +3,10 @@
 #include <fstream>
 #include <sstream>
 
-#include <gtest/gtest.h>
-
-#include "core/error.h"
 #include "dataprep/npy/npy.h"
 #include "tests/common/test_env.h"
 
 namespace mg::test {
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.exit_code(), 2) << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "no mg::Error thrown";
-  return "";
-}
 
 MotionsFile fixture_motions() {
   MotionsFile m;

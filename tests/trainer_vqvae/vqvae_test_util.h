@@ -3,7 +3,6 @@
 // fixture clips, the raw bytes of safetensors files, and metrics.csv compared across a
 // resume.
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,10 +30,6 @@ MotionsFile fixture_motions();
 // metrics.csv with windows_per_s (column 8, wall-clock) blanked: what a resumed run must
 // reproduce bit for bit.
 std::string metrics_without_rate(const std::string& path);
-
-// The message of the mg::Error (bad input, exit code 2) that `f` throws; a test failure
-// when it throws none.
-std::string error_of(const std::function<void()>& f);
 
 // Writes `bytes` to `path` verbatim.
 void write_bytes(const std::string& path, const std::string& bytes);

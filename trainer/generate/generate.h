@@ -75,7 +75,8 @@ class MotionGenerator {
 
   // Validates every prompt first (condition codes < codebook size, non-empty text, unique
   // names; mg::Error BadInput otherwise), then generates opts.batch_size at a time with
-  // continuous batching and decodes the answers. Writes no files.
+  // continuous batching and decodes the answers; a key prompt is answered
+  // opts.key_candidates times and the best kept (key_candidates.h). Writes no files.
   std::vector<SampleResult> generate(const std::vector<PromptSpec>& prompts) const;
   const MotionDecoder& decoder() const;
 
