@@ -57,6 +57,16 @@ TEST(Config, OutOfRangeAndChoice) {
   EXPECT_NE(e.find("winograd"), std::string::npos) << e;
 }
 
+// generate.key_candidates: 1 (one answer) by default, 1..64 taken, 0 and 65 refused
+// naming the key.
+TEST(Config, KeyCandidatesBounds) {
+  EXPECT_EQ(parse_config("run:\n  seed: 3\n", "t").generate.key_candidates, 1);
+  EXPECT_EQ(parse_config("generate:\n  key_candidates: 64\n", "t").generate.key_candidates, 64);
+  for (const std::string v : {"0", "65", "many"})
+    EXPECT_NE(error_of("generate:\n  key_candidates: " + v + "\n").find("generate.key_candidates"), std::string::npos)
+        << v;
+}
+
 // vqvae.train.conv_algorithm: "auto" (the per-CPU kernel choice) is the default and a
 // value; anything but the three is refused, naming the key and the choices.
 TEST(Config, ConvAlgorithmTakesAuto) {

@@ -114,6 +114,13 @@ std::string kernel_cache_path() {
   return "";
 }
 
+std::string kernel_choice_basis() {
+  if (const char* force = std::getenv("MOTIONGPT_KERNELS"); force && *force && std::string(force) != "auto")
+    return std::string("MOTIONGPT_KERNELS=") + force;
+  const std::string cache = kernel_cache_path();
+  return "the per-CPU kernel choice for " + cpu_model_name() + (cache.empty() ? ", not cached" : ", cache " + cache);
+}
+
 std::string kernel_choice_key(const std::string& op) {
   return op + "@" + std::to_string(at::get_num_threads()) + "t";
 }

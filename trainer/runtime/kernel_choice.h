@@ -19,6 +19,10 @@ struct KernelTimes {
 // The fast path is taken when it is at least this much faster than the portable one.
 constexpr double kFastKernelMargin = 0.95;
 
+// What decides the verdicts, for logs: "MOTIONGPT_KERNELS=fast" when overridden, else
+// "the per-CPU kernel choice for <CPU>, cache <file>".
+std::string kernel_choice_basis();
+
 // The cache's name of `op` at the process's thread count: "decode_gemv/1@2t".
 std::string kernel_choice_key(const std::string& op);
 

@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -216,13 +215,7 @@ Restored restore(const VqvaeTrainJob& job, const CheckpointStore& store, const s
 std::pair<std::string, std::string> configured_conv_algorithm(const VqvaeTrainOptions& t, const torch::Device& dev) {
   if (t.conv_algorithm != "auto") return {t.conv_algorithm, "vqvae.train.conv_algorithm: " + t.conv_algorithm};
   if (!dev.is_cpu()) return {"direct", "conv_algorithm auto on " + dev.str() + ": winograd_conv1d runs on CPUs only"};
-  const std::string algo = winograd_training_pays() ? "winograd" : "direct";
-  const char* force = std::getenv("MOTIONGPT_KERNELS");
-  if (force && *force && std::string(force) != "auto")
-    return {algo, std::string("conv_algorithm auto, MOTIONGPT_KERNELS=") + force};
-  const std::string cache = kernel_cache_path();
-  return {algo, "conv_algorithm auto: the per-CPU kernel choice for " + cpu_model_name() +
-                    (cache.empty() ? ", not cached" : ", cache " + cache)};
+  return {winograd_training_pays() ? "winograd" : "direct", "conv_algorithm auto, " + kernel_choice_basis()};
 }
 
 // The path the run trains with: a resumed checkpoint's record wins over "auto", since the
