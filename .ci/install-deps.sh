@@ -13,7 +13,7 @@ packages=(
   libsentencepiece-dev
   libgtest-dev
   zlib1g-dev libzip-dev
-  python3 python3-numpy python3-h5py python3-torch python3-scipy python3-pil
+  python3 python3-numpy python3-h5py python3-torch python3-scipy python3-pil python3-nltk
   chromium                 # report.html is tested in a real browser, headless
 )
 
