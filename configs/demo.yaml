@@ -58,7 +58,7 @@ instruct:
   train_tokenizer: true      # the LLaMA tokenizer can not ship: train a small BPE one
   tokenizer_vocab_size: 1024
   tokenizer_code_pieces: true  # one piece per code: copying a condition is copying a token
-  tasks: [t2m, init, last, key]
+  tasks: [t2m, init, last, key, inbetween, predict, predict_notext, inbetween_notext, m2t]  # all of them
   reversed_tasks: [last]     # last answers run from the last code back: the small model then
                              # copies the condition first, as for init (docs/method.md#answer-layouts)
   key_answer: keys_then_motion  # key answers list the keys (copying the prompt's list, which the
@@ -87,7 +87,7 @@ lora:                        # every projection of the small base
 
 finetune:
   ranks: 2                   # pipeline run re-launches finetune under mpirun -np 2
-  steps: 3200               # key codes in >= 90% of answers on 3 seeds (1,600: 86-94%; docs/method.md#key-conditions-on-the-demo)
+  steps: 4800               # nine tasks; key codes in >= 90% of answers on 3 seeds (docs/method.md#key-conditions-on-the-demo)
   global_batch: 16
   micro_batch: 8
   warmup_steps: 60
@@ -101,7 +101,7 @@ finetune:
   checkpoint_every: 400
 
 generate:
-  tasks: [t2m, init, last, key]
+  tasks: [t2m, init, last, key, inbetween, predict, predict_notext, inbetween_notext, m2t]
   samples_per_task: 1
   render_size: 320
   temperature: 0.5           # the reference's 0.8 is LLaMA-13B's; sharper sampling follows the
@@ -114,6 +114,6 @@ evaluate:
   evaluator: evaluator       # the folder evaluator-train wrote
   repeats: 5
   max_items: 64              # of the 100 test motions, for time
-  tasks: [init, last, key]
+  tasks: [init, last, key, inbetween, predict, predict_notext, inbetween_notext, m2t]
   mm_texts: 16
   mm_generations: 10

@@ -12,7 +12,9 @@ namespace {
 
 constexpr const char* kInstructionsFormat = "motiongpt.instructions";
 constexpr int64_t kInstructionsVersion = 1;
-const char* const kTaskNames[] = {"t2m", "init", "last", "key", "inbetween"};
+const char* const kTaskNames[kTaskCount] = {"t2m",  "init",    "last",           "key",
+                                            "inbetween", "m2t", "predict", "predict_notext",
+                                            "inbetween_notext"};
 
 // A broken invariant of a split: the dataset it is in, the row, and what is wrong.
 struct Problem {
@@ -35,7 +37,7 @@ std::optional<Problem> find_problem(const InstructionSplit& s, const Instruction
     if (len < 3) return Problem{"offsets", "an example needs BOS, tokens and EOS", i + 1};
     if (s.prompt_len[i] < 1 || s.prompt_len[i] >= len - 1)
       return Problem{"prompt_len", "must be in [1, length-2] (BOS + prompt, then answer, EOS)", i};
-    if (s.task[i] >= 5) return Problem{"task", "unknown task " + std::to_string(s.task[i]), i};
+    if (s.task[i] >= kTaskCount) return Problem{"task", "unknown task " + std::to_string(s.task[i]), i};
     if (s.motion[i] < 0 || s.caption[i] < 0) return Problem{"motion", "negative index", i};
     if (s.tokens[s.offsets[i]] != f.bos_id || s.tokens[s.offsets[i + 1] - 1] != f.eos_id)
       return Problem{"tokens", "example must start with BOS and end with EOS", i};
@@ -110,14 +112,28 @@ InstructionSplit read_split(const H5File& h, const std::string& name) {
 
 const char* task_name(TaskKind t) {
   const int i = int(t);
-  if (i < 0 || i >= 5) throw internal_error("task_name: unknown task " + std::to_string(i));
+  if (i < 0 || i >= kTaskCount) throw internal_error("task_name: unknown task " + std::to_string(i));
   return kTaskNames[i];
 }
 
 TaskKind parse_task(const std::string& name) {
-  for (int i = 0; i < 5; ++i)
+  for (int i = 0; i < kTaskCount; ++i)
     if (name == kTaskNames[i]) return TaskKind(i);
-  throw bad_input("unknown task '" + name + "'").hint("tasks are t2m, init, last, key, inbetween");
+  throw bad_input("unknown task '" + name + "'")
+      .hint("tasks are t2m, init, last, key, inbetween, m2t, predict, predict_notext, inbetween_notext");
+}
+
+bool task_has_caption(TaskKind t) {
+  return t != TaskKind::M2T && t != TaskKind::PredictNoText && t != TaskKind::InbetweenNoText;
+}
+
+TaskKind condition_shape(TaskKind t) {
+  switch (t) {
+    case TaskKind::Predict:
+    case TaskKind::PredictNoText: return TaskKind::Init;
+    case TaskKind::InbetweenNoText: return TaskKind::Inbetween;
+    default: return t;
+  }
 }
 
 void write_instructions(const std::string& path, const InstructionsFile& f) {

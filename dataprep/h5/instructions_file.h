@@ -35,9 +35,25 @@
 
 namespace mg {
 
-enum class TaskKind : uint8_t { T2M = 0, Init = 1, Last = 2, Key = 3, Inbetween = 4 };
-const char* task_name(TaskKind t);            // "t2m", "init", "last", "key", "inbetween"
+// The tasks (docs/method.md#tasks-and-conditions). The paper's four (t2m, init, last,
+// key), ours with a caption (inbetween: initial + last codes; predict: the first part of
+// the codes), ours without one (predict_notext, inbetween_notext), and m2t: the motion's
+// codes in, a caption out. The numbers are stored in instructions.h5: append only.
+enum class TaskKind : uint8_t {
+  T2M = 0, Init = 1, Last = 2, Key = 3, Inbetween = 4,
+  M2T = 5, Predict = 6, PredictNoText = 7, InbetweenNoText = 8
+};
+inline constexpr int kTaskCount = 9;
+const char* task_name(TaskKind t);            // "t2m", "init", ..., "inbetween_notext"
 TaskKind parse_task(const std::string& name); // throws mg::Error (BadInput)
+// Whether the prompt holds a caption (all but m2t and the *_notext tasks).
+bool task_has_caption(TaskKind t);
+// Whether the answer is a caption (m2t) instead of motion codes.
+inline bool task_answers_text(TaskKind t) { return t == TaskKind::M2T; }
+// The pose task whose condition a task's condition is placed like: predict and
+// predict_notext give the first codes as init does, inbetween_notext as inbetween; every
+// other task is its own (m2t's condition is the whole motion).
+TaskKind condition_shape(TaskKind t);
 
 struct InstructionSplit {
   std::vector<int32_t> tokens;

@@ -14,6 +14,7 @@ const char* layout_name(AnswerLayout layout) {
     case AnswerLayout::Reversed: return "reversed";
     case AnswerLayout::KeysFirst: return "keys_first";
     case AnswerLayout::KeysThenMotion: return "keys_then_motion";
+    case AnswerLayout::Caption: return "caption";
   }
   return "time";
 }
@@ -28,9 +29,12 @@ AnswerLayouts::AnswerLayouts(const InstructOptions& o)
   if (any_key_list() && std::find(reversed_.begin(), reversed_.end(), TaskKind::Key) != reversed_.end())
     throw bad_input("the key task can not be both reversed and " + o.key_answer).field("instruct.reversed_tasks")
         .hint("drop key from instruct.reversed_tasks or set instruct.key_answer: in_place");
+  if (std::find(reversed_.begin(), reversed_.end(), TaskKind::M2T) != reversed_.end())
+    throw bad_input("m2t answers with a caption, which has no code order to reverse").field("instruct.reversed_tasks");
 }
 
 AnswerLayout AnswerLayouts::of(TaskKind task) const {
+  if (task_answers_text(task)) return AnswerLayout::Caption;
   if (task == TaskKind::Key && any_key_list()) return key_;
   if (std::find(reversed_.begin(), reversed_.end(), task) != reversed_.end()) return AnswerLayout::Reversed;
   return AnswerLayout::Time;
@@ -72,8 +76,10 @@ std::string format_answer(const int16_t* codes, size_t count, AnswerLayout layou
       }
       return s;
     }
+    case AnswerLayout::Caption:
+      break;
   }
-  throw internal_error("format_answer: unknown layout");
+  throw internal_error(std::string("format_answer: no code answer in layout ") + layout_name(layout));
 }
 
 }  // namespace mg

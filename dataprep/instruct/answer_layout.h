@@ -15,6 +15,7 @@
 //               k_1,...,k_K;s_0;k_1,s_1;...;k_K,s_K. As keys_first, but each run after
 //               the first opens with its key written out, so the codes that follow a key
 //               are generated from it (decoding writes the key there: code_grammar.h).
+//   caption     (m2t) free text, the caption: no codes, decoded without the code grammar.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -25,19 +26,20 @@
 
 namespace mg {
 
-enum class AnswerLayout { Time, Reversed, KeysFirst, KeysThenMotion };
+enum class AnswerLayout { Time, Reversed, KeysFirst, KeysThenMotion, Caption };
 
 // Whether `layout` lists the keys first (keys_first, keys_then_motion): ';'-separated.
 inline bool has_key_list(AnswerLayout layout) {
   return layout == AnswerLayout::KeysFirst || layout == AnswerLayout::KeysThenMotion;
 }
 
-// "time" | "reversed" | "keys_first" | "keys_then_motion" (sample.json's answer_order).
+// "time" | "reversed" | "keys_first" | "keys_then_motion" | "caption" (sample.json's
+// answer_order).
 const char* layout_name(AnswerLayout layout);
 
 // The layout of each task, from instruct.reversed_tasks and instruct.key_answer;
-// mg::Error naming the field for an unknown task or a key task both reversed and
-// keys_first or keys_then_motion.
+// mg::Error naming the field for an unknown task, a reversed m2t (its answer is a
+// caption), or a key task both reversed and keys_first or keys_then_motion.
 class AnswerLayouts {
  public:
   AnswerLayouts() = default;
@@ -52,8 +54,8 @@ class AnswerLayouts {
   AnswerLayout key_ = AnswerLayout::Time;  // the key task's, unless reversed
 };
 
-// The answer text of codes[0..count) in `layout`. `keys` (the key-list layouts): the sorted
-// positions of the condition codes in the sequence.
+// The answer text of codes[0..count) in `layout` (not caption). `keys` (the key-list
+// layouts): the sorted positions of the condition codes in the sequence.
 std::string format_answer(const int16_t* codes, size_t count, AnswerLayout layout,
                           const std::vector<size_t>& keys = {});
 

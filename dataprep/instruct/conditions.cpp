@@ -1,6 +1,7 @@
 #include "dataprep/instruct/conditions.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "core/error.h"
@@ -20,6 +21,14 @@ std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max
   return pos;
 }
 
+size_t predict_codes(size_t length, double min_fraction, double max_fraction, SplitMix64& rng) {
+  if (length == 0 || !(min_fraction > 0) || max_fraction < min_fraction || max_fraction >= 1)
+    throw internal_error("predict_codes: bad arguments");
+  if (length == 1) return 1;
+  const double f = rng.uniform(min_fraction, max_fraction);
+  return std::clamp<size_t>(size_t(std::lround(f * double(length))), 1, length - 1);
+}
+
 std::vector<size_t> condition_positions(TaskKind task, size_t length, const InstructOptions& o,
                                         SplitMix64& rng) {
   if (length == 0) throw internal_error("condition_positions: empty code sequence");
@@ -32,8 +41,15 @@ std::vector<size_t> condition_positions(TaskKind task, size_t length, const Inst
   switch (task) {
     case TaskKind::T2M:
       break;
+    case TaskKind::M2T:
+      run(0, length);
+      break;
     case TaskKind::Init:
       run(0, first);
+      break;
+    case TaskKind::Predict:
+    case TaskKind::PredictNoText:
+      run(0, predict_codes(length, o.predict_min, o.predict_max, rng));
       break;
     case TaskKind::Last:
       run(length - last, length);
@@ -42,6 +58,7 @@ std::vector<size_t> condition_positions(TaskKind task, size_t length, const Inst
       pos = sample_key_positions(length, o.key_min, o.key_max, rng);
       break;
     case TaskKind::Inbetween:
+    case TaskKind::InbetweenNoText:
       // The first and last runs may overlap in a short sequence: the condition lists
       // both, as the prompt does.
       run(0, first);

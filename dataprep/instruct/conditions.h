@@ -6,6 +6,10 @@
 //   key        K codes, K uniform in [key_min, key_max], positions drawn uniformly
 //              without replacement from 0..L-1 and kept in temporal order
 //   inbetween  the first init_codes and the last last_codes codes
+//   predict    the first round(f L) codes, f uniform in [predict_min, predict_max],
+//              at least 1 and at most L - 1 (all of a one-code sequence)
+//   predict_notext, inbetween_notext  as predict and inbetween
+//   m2t        the whole sequence (the motion to caption)
 // A sequence shorter than the request gives all it has (K and N are capped at L).
 #include <cstddef>
 #include <cstdint>
@@ -21,12 +25,15 @@ namespace mg {
 std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max, SplitMix64& rng);
 
 // Where the condition codes of `task` sit in a sequence of `length` codes (length > 0),
-// in the order the prompt lists them. Only key draws from `rng`.
+// in the order the prompt lists them. Only key and the predict tasks draw from `rng`.
 std::vector<size_t> condition_positions(TaskKind task, size_t length, const InstructOptions& options,
                                         SplitMix64& rng);
 
-// The condition codes of `task` for codes[0..length), length > 0. Only key draws from
-// `rng`.
+// The number of first codes a predict prompt gives of a sequence of `length` codes.
+size_t predict_codes(size_t length, double min_fraction, double max_fraction, SplitMix64& rng);
+
+// The condition codes of `task` for codes[0..length), length > 0. Only key and the
+// predict tasks draw from `rng`.
 std::vector<int16_t> choose_condition(TaskKind task, const int16_t* codes, size_t length,
                                       const InstructOptions& options, SplitMix64& rng);
 

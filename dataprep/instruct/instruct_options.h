@@ -25,8 +25,10 @@ struct InstructOptions {
   // copying a token. The code grammar handles both.
   bool tokenizer_code_pieces = false;
 
-  // Tasks in the file: t2m, init, last, key (the paper's four) and inbetween (ours,
-  // initial + last codes, off unless listed).
+  // Tasks in the file: t2m, init, last, key (the paper's four, the default) and ours, off
+  // unless listed: inbetween (initial + last codes), predict (the first codes),
+  // predict_notext and inbetween_notext (the same without the caption) and m2t (the
+  // motion's codes in, its caption out). docs/method.md#tasks-and-conditions.
   std::vector<std::string> tasks = {"t2m", "init", "last", "key"};
   // Tasks whose answers list the codes from the last to the first (ours, none in the
   // reference; docs/method.md#answer-layouts): the model then starts a `last` answer with
@@ -53,6 +55,8 @@ struct InstructOptions {
   int last_codes = 1;             // N last codes for last (and inbetween)
   int key_min = 3;                // key: K uniform in [key_min, key_max] codes,
   int key_max = 5;                //      without replacement, in temporal order
+  double predict_min = 0.2;       // predict, predict_notext: the first round(f L) codes
+  double predict_max = 0.4;       //   (at least 1, at most L - 1), f uniform in [min, max]
 
   int max_seq_len = 512;          // longer examples are dropped and counted, never cut
   int64_t seed = -1;              // -1 = run.seed

@@ -132,7 +132,7 @@ void log_stats(const InstructStats& stats, const InstructionsFile& file) {
                  s.answer_codes ? double(s.answer_tokens) / double(s.answer_codes) : 0.0);
     for (int t = 0; t < kTaskCount; ++t)
       if (s.examples[t] || s.dropped_too_long[t])
-        spdlog::info("instruct: {}: {:<9} {} examples, {} dropped (> {} tokens)", name,
+        spdlog::info("instruct: {}: {:<16} {} examples, {} dropped (> {} tokens)", name,
                      task_name(TaskKind(t)), s.examples[t], s.dropped_too_long[t], file.max_seq_len);
     if (s.sequences_without_caption)
       spdlog::warn("instruct: {}: {} sequences have no usable caption", name, s.sequences_without_caption);

@@ -11,15 +11,13 @@
 
 namespace mg {
 
-inline constexpr int kTaskCount = 5;  // TaskKind values 0..4
-
 struct SplitStats {
   int64_t sequences = 0;                  // code sequences of the split in codes.h5
   int64_t sequences_without_caption = 0;  // no usable caption: no example
   std::array<int64_t, kTaskCount> examples{};          // kept, by task
   std::array<int64_t, kTaskCount> dropped_too_long{};  // over max_seq_len, by task
   int64_t boundary_merges = 0;   // prompt tokens were not a prefix (see example_tokens.h)
-  int64_t answer_tokens = 0;     // of kept examples, EOS excluded
+  int64_t answer_tokens = 0;     // of kept examples with code answers (not m2t), EOS excluded
   int64_t answer_codes = 0;      // codes in those answers
 
   int64_t kept() const;

@@ -114,8 +114,10 @@ void InstructionBuilder::build_range(const std::vector<ExamplePlan>& plans, size
     }
     ++stats.examples[int(p.task)];
     stats.boundary_merges += t.boundary_merged;
-    stats.answer_tokens += int64_t(t.tokens.size()) - t.prompt_len - 1;
-    stats.answer_codes += p.slice.end - p.slice.begin;
+    if (!task_answers_text(p.task)) {
+      stats.answer_tokens += int64_t(t.tokens.size()) - t.prompt_len - 1;
+      stats.answer_codes += p.slice.end - p.slice.begin;
+    }
     out.tokens.insert(out.tokens.end(), t.tokens.begin(), t.tokens.end());
     out.offsets.push_back(int64_t(out.tokens.size()));
     out.prompt_len.push_back(t.prompt_len);

@@ -25,7 +25,8 @@ inline std::string format_codes(const std::vector<int16_t>& codes) {
 }
 
 // The input field: the caption alone for t2m, otherwise the caption directly followed
-// by "<Motion Token>" + the condition codes + "</Motion Token>".
+// by "<Motion Token>" + the condition codes + "</Motion Token>"; the tasks without a
+// caption (m2t, *_notext) have the codes part alone.
 std::string task_input(TaskKind task, const std::string& caption,
                        const std::vector<int16_t>& condition);
 
@@ -35,7 +36,7 @@ std::string render_prompt(const std::string& instruction, const std::string& inp
 
 // Prompt and answer of one example; the training text is prompt + answer. The answer
 // lists codes[0..count) in `layout` (docs/method.md#answer-layouts); `keys` are the
-// condition's positions, which KeysFirst needs.
+// condition's positions, which KeysFirst needs. An m2t answer is the caption itself.
 struct RenderedExample {
   std::string prompt, answer;
 };

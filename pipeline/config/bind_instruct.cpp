@@ -23,6 +23,8 @@ void bind(Binder& b, InstructOptions& o) {
   b.field("last_codes", o.last_codes).min(1);
   b.field("key_min", o.key_min).min(1);
   b.field("key_max", o.key_max).min(o.key_min);
+  b.field("predict_min", o.predict_min).greater_than(0.0).max(0.95);
+  b.field("predict_max", o.predict_max).min(o.predict_min).max(0.95);
   b.field("max_seq_len", o.max_seq_len).min(3);
   b.field("seed", o.seed).min(int64_t(-1));
   if (!b.loading()) return;

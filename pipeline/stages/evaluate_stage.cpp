@@ -35,6 +35,7 @@ int run_evaluate_stage(const Config& c, const StageArgs&) {
   job.opts = c.evaluate;
   job.opts.evaluator = c.in_work_dir(c.evaluate.evaluator);
   job.instruct = c.instruct;
+  job.caption_families = c.data.source == "synthetic";
   job.output_dir = output_dir;
   if (comm->is_root()) job.curves = training_curves_of(c);
   // Stored answers are reused only by a run whose answers would be the same ones.

@@ -166,6 +166,15 @@ void check_round_trip(const InstructData& d, const InstructionsFile& f, const To
       ASSERT_NE(r, std::string::npos);
       const std::vector<int16_t> source = expected_codes(d, s.motion[i], s.caption[i]);
       const TaskKind task = TaskKind(s.task[i]);
+      const std::string& caption = d.motions.caption_text[s.caption[i]];
+      if (task == TaskKind::M2T) {  // the caption's codes in, the caption out
+        ASSERT_EQ(text.substr(r + 13), caption) << name << " example " << i;
+        std::smatch m;
+        ASSERT_TRUE(std::regex_search(text, m, std::regex("### Input:\n<Motion Token>([0-9,]*)</Motion Token>\n")));
+        ASSERT_EQ(parse_codes(m[1]), source) << name << " example " << i;
+        ++checked;
+        continue;
+      }
       std::vector<int16_t> listed_keys;
       const bool split = key_layout != AnswerLayout::Time && task == TaskKind::Key;
       std::vector<int16_t> answer = split ? join_key_list(text.substr(r + 13), key_layout, listed_keys)
@@ -173,8 +182,11 @@ void check_round_trip(const InstructData& d, const InstructionsFile& f, const To
       if (std::find(reversed.begin(), reversed.end(), task) != reversed.end())
         std::reverse(answer.begin(), answer.end());
       ASSERT_EQ(answer, source) << name << " example " << i;
-      const std::string& caption = d.motions.caption_text[s.caption[i]];
-      ASSERT_NE(text.find("### Input:\n" + caption), std::string::npos);
+      if (task_has_caption(task)) {
+        ASSERT_NE(text.find("### Input:\n" + caption), std::string::npos);
+      } else {
+        ASSERT_NE(text.find("### Input:\n<Motion Token>"), std::string::npos) << name << " example " << i;
+      }
       std::smatch m;
       const bool has_cond = std::regex_search(text, m, std::regex("<Motion Token>([0-9,]*)</Motion Token>"));
       ASSERT_EQ(has_cond, task != TaskKind::T2M);
@@ -184,8 +196,11 @@ void check_round_trip(const InstructData& d, const InstructionsFile& f, const To
         EXPECT_EQ(cond, std::vector<int16_t>{source.front()});
       } else if (task == TaskKind::Last) {
         EXPECT_EQ(cond, std::vector<int16_t>{source.back()});
-      } else if (task == TaskKind::Inbetween) {
+      } else if (task == TaskKind::Inbetween || task == TaskKind::InbetweenNoText) {
         EXPECT_EQ(cond, (std::vector<int16_t>{source.front(), source.back()}));
+      } else if (task == TaskKind::Predict || task == TaskKind::PredictNoText) {
+        ASSERT_LT(cond.size(), std::max<size_t>(2, source.size()));  // at most L - 1 of them
+        EXPECT_TRUE(std::equal(cond.begin(), cond.end(), source.begin())) << name << " example " << i;
       }
       if (task == TaskKind::Key) {
         EXPECT_GE(cond.size(), std::min<size_t>(3, source.size()));

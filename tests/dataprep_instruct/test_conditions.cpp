@@ -36,6 +36,31 @@ TEST(Conditions, FirstAndLastN) {
   EXPECT_EQ(cond(TaskKind::Init, o, 1, 2), (std::vector<int16_t>{10, 11}));
 }
 
+// predict: the first round(f L) codes, f uniform in [predict_min, predict_max], between 1
+// and L - 1; m2t: the whole sequence; inbetween_notext as inbetween.
+TEST(Conditions, PredictPrefixAndWholeMotion) {
+  InstructOptions o;
+  std::map<size_t, int> sizes;
+  for (uint64_t seed = 0; seed < 400; ++seed) {
+    const std::vector<int16_t> c = cond(TaskKind::Predict, o, seed);
+    ASSERT_FALSE(c.empty());
+    EXPECT_TRUE(std::equal(c.begin(), c.end(), kCodes.begin()));
+    ++sizes[c.size()];
+    EXPECT_EQ(cond(TaskKind::PredictNoText, o, seed), c);  // the same draw
+  }
+  // f in [0.2, 0.4] of 10 codes: 2, 3 or 4 codes, each drawn.
+  EXPECT_EQ(sizes.size(), 3u);
+  EXPECT_TRUE(sizes.count(2) && sizes.count(3) && sizes.count(4));
+  o.predict_min = 0.05, o.predict_max = 0.9;
+  for (uint64_t seed = 0; seed < 200; ++seed) {
+    EXPECT_GE(cond(TaskKind::Predict, o, seed, 2).size(), 1u);
+    EXPECT_LE(cond(TaskKind::Predict, o, seed, 2).size(), 1u);  // at most L - 1
+  }
+  EXPECT_EQ(cond(TaskKind::Predict, o, 1, 1), std::vector<int16_t>{10});
+  EXPECT_EQ(cond(TaskKind::M2T, o), kCodes);
+  EXPECT_EQ(cond(TaskKind::InbetweenNoText, o), cond(TaskKind::Inbetween, o));
+}
+
 TEST(Conditions, KeyPositionsAreUniformSortedAndDistinct) {
   std::map<size_t, int> sizes;
   std::vector<int> hits(10, 0);

@@ -19,7 +19,7 @@ TEST(InstructDataset, RoundTripEveryExampleAllTasksAllCaptions) {
   test::InstructData d = test::make_instruct_data(60);
   InstructPaths p = test::write_instruct_data(d, dir.path());
   InstructOptions o = test::test_options();
-  o.tasks = {"t2m", "init", "last", "key", "inbetween"};
+  o.tasks = {"t2m", "init", "last", "key", "inbetween", "m2t", "predict", "predict_notext", "inbetween_notext"};
   o.captions = "all";
   o.splits = {"train", "val", "test"};
   InstructReport rep = run_instruct(o, p, 1234, 2, "config: test");
@@ -31,7 +31,7 @@ TEST(InstructDataset, RoundTripEveryExampleAllTasksAllCaptions) {
   for (const auto& [name, idx] : d.codes.splits)
     for (int32_t seq : idx)
       for (int32_t k : d.motions.caption_motion) captions += k == seq;
-  EXPECT_EQ(rep.examples + 5 * rep.stats.short_span_captions, 5 * captions);
+  EXPECT_EQ(rep.examples + 9 * rep.stats.short_span_captions, 9 * captions);
   test::check_round_trip(d, f, Tokenizer(p.tokenizer));
   EXPECT_EQ(f.tokenizer_sha256, "9e556afd44213b6bd1be2b850ebbbd98f5481437a8021afaf58ee7fb1818d347");
   EXPECT_EQ(f.seed, 1234);

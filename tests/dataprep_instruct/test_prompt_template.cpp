@@ -108,6 +108,49 @@ TEST(PromptTemplate, Inbetween) {
                 "### Response:315,91,406,0,511,7");
 }
 
+TEST(PromptTemplate, PredictGivesTheFirstCodesWithTheCaption) {
+  EXPECT_EQ(text_of(TaskKind::Predict, {315, 91}),
+            kHead +
+                "Generate a sequence of motion tokens matching the following human motion description given its first tokens.\n"
+                "\n"
+                "### Input:\n"
+                "a person walks forward.<Motion Token>315,91</Motion Token>\n"
+                "\n"
+                "### Response:315,91,406,0,511,7");
+}
+
+// The text-free tasks: the codes alone in the input, the caption nowhere.
+TEST(PromptTemplate, TextFreeTasksHoldNoCaption) {
+  EXPECT_EQ(text_of(TaskKind::PredictNoText, {315, 91}),
+            kHead +
+                "Generate the whole sequence of motion tokens of a human motion given its first tokens.\n"
+                "\n"
+                "### Input:\n"
+                "<Motion Token>315,91</Motion Token>\n"
+                "\n"
+                "### Response:315,91,406,0,511,7");
+  EXPECT_EQ(text_of(TaskKind::InbetweenNoText, {315, 7}),
+            kHead +
+                "Generate the whole sequence of motion tokens of a human motion given its initial and last tokens.\n"
+                "\n"
+                "### Input:\n"
+                "<Motion Token>315,7</Motion Token>\n"
+                "\n"
+                "### Response:315,91,406,0,511,7");
+}
+
+// m2t: the motion's codes in, its caption out.
+TEST(PromptTemplate, MotionToTextAnswersTheCaption) {
+  EXPECT_EQ(text_of(TaskKind::M2T, kCodes),
+            kHead +
+                "Generate a description of the human motion given by the following motion tokens.\n"
+                "\n"
+                "### Input:\n"
+                "<Motion Token>315,91,406,0,511,7</Motion Token>\n"
+                "\n"
+                "### Response:a person walks forward.");
+}
+
 TEST(PromptTemplate, NoInputTemplate) {
   EXPECT_EQ(render_prompt(task_instruction(TaskKind::T2M), ""),
             "Below is an instruction that describes a task. Write a response that appropriately "

@@ -1,6 +1,6 @@
 // `motiongpt generate` does what its flags say or refuses (exit 2, naming the flag):
-// one of --text, --prompts, --from-split, and only the flags of that mode, with valid
-// values. The checks come before any file is read, so no run is needed here.
+// one of --text (or --task alone for the tasks without a caption), --prompts,
+// --from-split, and only the flags of that mode, with valid values. The checks come before any file is read, so no run is needed here.
 #include <gtest/gtest.h>
 
 #include "tests/pipeline_cli/cli_test_util.h"
@@ -23,7 +23,8 @@ class CliGenerate : public ::testing::Test {
 
 TEST_F(CliGenerate, ExactlyOneModeIsGiven) {
   expect_refused("", {"nothing to generate", "--from-split"});
-  expect_refused("--task init --codes 3", {"nothing to generate"});
+  expect_refused("--task init --codes 3", {"--text", "--task init needs a motion description"});
+  expect_refused("--task m2t --codes 3 --from-split", {"--task and --from-split exclude each other"});
   expect_refused("--text 'a person waves' --from-split", {"--text and --from-split exclude each other"});
   expect_refused("--prompts p.jsonl --from-split", {"exclude each other"});
 }
@@ -34,7 +35,7 @@ TEST_F(CliGenerate, InvalidTaskIsRefused) {
 
 TEST_F(CliGenerate, FlagsOfTheTextModeAreRefusedInTheOthers) {
   for (const std::string mode : {"--from-split", "--prompts p.jsonl"})
-    for (const std::string flag : {"--task init", "--codes 3", "--motion m.npy", "--frames 0", "--name x"})
+    for (const std::string flag : {"--codes 3", "--motion m.npy", "--frames 0", "--name x"})
       expect_refused(mode + " " + flag, {flag.substr(0, flag.find(' ')), "applies only with --text"});
 }
 
@@ -45,6 +46,19 @@ TEST_F(CliGenerate, ConditionMatchesTheTask) {
   expect_refused("--text 'a person waves' --task init --codes 3 --motion m.npy", {"exclude each other"});
   expect_refused("--text 'a person waves' --task key --codes 3 --frames 0", {"--frames", "only with --motion"});
   expect_refused("--text ''", {"--text", "is empty"});
+}
+
+// m2t captions a motion: it takes the motion and no description; the text-free tasks
+// take no description either.
+TEST_F(CliGenerate, CaptioningTakesAMotionAndNoText) {
+  expect_refused("--task m2t", {"--task", "needs the motion to caption", "--motion"});
+  expect_refused("--task m2t --text 'a person waves' --codes 3", {"--text", "--task m2t takes no motion description"});
+  expect_refused("--task predict_notext --text 'a person waves' --codes 3", {"--text", "takes no motion description"});
+  expect_refused("--task m2t --motion m.npy --frames 0", {"--frames", "captions the whole clip"});
+  test::TempDir clips("clips");
+  expect_refused("--text 'a person waves' --task init --motion '" + clips.path() + "'",
+                 {"--motion", "only --task m2t takes a folder"});
+  expect_refused("--task m2t --motion '" + clips.path() + "' --name x", {"--name", "named after its clips"});
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 #include <memory>
 
 #include "core/atomic_file.h"
@@ -334,6 +335,141 @@ TEST(ConditionMatch, AtItsPlace) {
   EXPECT_TRUE(reproduces_condition(TaskKind::Inbetween, a, {5, 9}));
   EXPECT_FALSE(reproduces_condition(TaskKind::Inbetween, a, {5, 8}));
   EXPECT_FALSE(reproduces_condition(TaskKind::Init, {}, {5}));
+  // predict gives the first codes as init does, inbetween_notext as inbetween.
+  EXPECT_TRUE(reproduces_condition(TaskKind::Predict, a, {5, 6}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::PredictNoText, a, {5, 7}));
+  EXPECT_TRUE(reproduces_condition(TaskKind::InbetweenNoText, a, {5, 9}));
+  EXPECT_THROW(reproduces_condition(TaskKind::M2T, a, a), Error);
+}
+
+// The tasks of our own (predict, the text-free ones): copied codes reach the floor as for
+// the paper's, and the prompts without a caption carry none.
+TEST(EvaluateMeasurement, OurPoseTasksOfCopiedCodesReachTheFloor) {
+  Fixture f(10);
+  f.opts.tasks = {"inbetween", "predict", "predict_notext", "inbetween_notext"};
+  class Checking : public StubAnswers {
+   public:
+    explicit Checking(const std::vector<EvalItem>& items) : StubAnswers(items, false), truth_(items) {}
+    std::vector<Answer> answer(const std::vector<EvalPrompt>& prompts) override {
+      for (const EvalPrompt& p : prompts) {
+        EXPECT_EQ(p.prompt.text.empty(), !task_has_caption(p.prompt.task)) << task_name(p.prompt.task);
+        if (condition_shape(p.prompt.task) == TaskKind::Init && p.prompt.task != TaskKind::Init) {
+          const std::vector<int64_t>& codes = truth_[p.item].codes;
+          const size_t n = p.prompt.condition.size();
+          EXPECT_GE(n, 1u);
+          EXPECT_LT(n, codes.size());
+          EXPECT_TRUE(std::equal(p.prompt.condition.begin(), p.prompt.condition.end(), codes.begin()));
+          prefix_lengths.insert(n);
+        }
+      }
+      return StubAnswers::answer(prompts);
+    }
+    std::set<size_t> prefix_lengths;
+
+   private:
+    const std::vector<EvalItem>& truth_;
+  };
+  Checking stub(f.items);
+  const EvaluateReport r = evaluate_answers(f.in, stub, f.opts, f.instruct);
+  ASSERT_EQ(r.tasks.size(), 4u);
+  for (const TaskConsistency& t : r.tasks) {
+    EXPECT_EQ(t.reproduced.mean, 1.0) << t.task;
+    EXPECT_EQ(t.recon.mean, t.recon_vq.mean) << t.task;
+    EXPECT_GT(t.recon_text.mean, t.recon_vq.mean) << t.task;
+    EXPECT_NEAR(t.gap_closed.mean, 1.0, 1e-12) << t.task;
+  }
+  EXPECT_GE(stub.prefix_lengths.size(), 2u);  // the prefix is drawn, not fixed
+  // Ignoring the condition closes none of the gap for them too.
+  StubAnswers ignoring(f.items, true);
+  for (const TaskConsistency& t : evaluate_answers(f.in, ignoring, f.opts, f.instruct).tasks)
+    EXPECT_EQ(t.gap_closed.mean, 0.0) << t.task;
+}
+
+// m2t answered with the very caption the repeat describes the motion by: BLEU-1 and
+// ROUGE-L are 1 and the captions retrieve their motions exactly as the references do;
+// answered with another motion's caption, they do not.
+class CaptionStub : public StubAnswers {
+ public:
+  CaptionStub(const std::vector<EvalItem>& items, int shift) : StubAnswers(items, false), truth_(items), shift_(shift) {}
+  std::vector<Answer> answer(const std::vector<EvalPrompt>& prompts) override {
+    std::vector<Answer> out;
+    for (const EvalPrompt& p : prompts) {
+      if (p.prompt.task != TaskKind::M2T) {
+        out.push_back(StubAnswers::answer({p})[0]);
+        continue;
+      }
+      EXPECT_TRUE(p.prompt.text.empty());
+      EXPECT_EQ(p.prompt.condition, truth_[p.item].codes);  // the motion to caption
+      const EvalItem& other = truth_[(p.item + size_t(shift_)) % truth_.size()];
+      out.push_back({p.prompt.condition, true, other.captions[std::min(p.caption, other.captions.size() - 1)]});
+      ++captions;
+    }
+    return out;
+  }
+  int64_t captions = 0;
+
+ private:
+  const std::vector<EvalItem>& truth_;
+  int shift_;
+};
+
+TEST(EvaluateCaptions, TheReferenceCaptionScoresAsTheReferences) {
+  Fixture f(40);
+  const auto ev = random_evaluator();
+  f.in.evaluator = ev.get();
+  f.opts.mm_texts = 0;
+  f.opts.diversity_pairs = 20;
+  f.opts.tasks = {"init", "m2t"};
+  CaptionStub stub(f.items, 0);
+  const EvaluateReport r = evaluate_answers(f.in, stub, f.opts, f.instruct);
+  EXPECT_EQ(stub.captions, 3 * 40);
+  EXPECT_EQ(stub.answered, 3 * 40 * 2);
+  ASSERT_EQ(r.tasks.size(), 1u);  // m2t is not a pose task
+  const CaptionEvaluation& c = r.captions;
+  ASSERT_TRUE(c.measured);
+  EXPECT_EQ(c.items, 40);
+  EXPECT_EQ(c.parse_failures, 0);
+  EXPECT_DOUBLE_EQ(c.metrics.at("BLEU-1").mean, 1.0);
+  // (BLEU-4 stays below 1: the 3-word captions have no 4-gram, which nltk counts as a miss.)
+  EXPECT_DOUBLE_EQ(c.metrics.at("ROUGE-L").mean, 1.0);
+  EXPECT_GT(c.metrics.at("CIDEr").mean, 0.0);
+  EXPECT_FALSE(c.metrics.count("Family match"));
+  for (const char* m : {"R-Precision top-1", "R-Precision top-3", "MM-Dist"})
+    EXPECT_EQ(c.metrics.at(m).mean, c.reference.at(m).mean) << m;
+  ASSERT_EQ(c.samples.size(), 3u);
+  EXPECT_EQ(c.samples[0].references, f.items[0].captions);
+
+  CaptionStub shifted(f.items, 1);
+  const CaptionEvaluation s = evaluate_answers(f.in, shifted, f.opts, f.instruct).captions;
+  EXPECT_LT(s.metrics.at("BLEU-1").mean, 1.0);
+  EXPECT_LT(s.metrics.at("BLEU-4").mean, c.metrics.at("BLEU-4").mean);
+  EXPECT_LT(s.metrics.at("ROUGE-L").mean, 1.0);
+  EXPECT_LT(s.metrics.at("CIDEr").mean, c.metrics.at("CIDEr").mean);
+  EXPECT_EQ(s.reference.at("MM-Dist").mean, c.reference.at("MM-Dist").mean);  // the ceiling is the references'
+
+  // report.json and report.md carry the captions.
+  write_report(f.dir / "captions", r, {});
+  const std::string json = read_file(f.dir / "captions/report.json");
+  EXPECT_NE(json.find("\"captioning\""), std::string::npos);
+  EXPECT_NE(read_file(f.dir / "captions/report.md").find("Motion-to-text captioning (m2t)"), std::string::npos);
+}
+
+TEST(EvaluateCaptions, FamilyMatchCountsTheCaptionsNamingTheMotionsFamily) {
+  Fixture f(12);
+  const std::vector<std::string> kinds = {"a person walks forward slowly.", "someone jumps in place twice.",
+                                          "a person waves with the left hand once."};
+  for (size_t i = 0; i < f.items.size(); ++i) f.items[i].captions = {kinds[i % 3]};
+  f.in.items = f.items;
+  f.in.caption_families = true;
+  f.opts.tasks = {"m2t"};
+  f.opts.repeats = 1;
+  CaptionStub same(f.items, 3), other(f.items, 1);  // 3 apart: the same family, other words never
+  EXPECT_DOUBLE_EQ(evaluate_answers(f.in, same, f.opts, f.instruct).captions.metrics.at("Family match").mean, 1.0);
+  const CaptionEvaluation c = evaluate_answers(f.in, other, f.opts, f.instruct).captions;
+  EXPECT_DOUBLE_EQ(c.metrics.at("Family match").mean, 0.0);
+  ASSERT_FALSE(c.samples.empty());
+  EXPECT_EQ(c.samples[0].family, "jump");
+  EXPECT_EQ(c.samples[0].truth_family, "walk");
 }
 
 }  // namespace

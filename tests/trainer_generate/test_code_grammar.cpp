@@ -155,6 +155,23 @@ TEST_F(LlamaGrammar, AdvanceRejectsWithoutChangingTheState) {
   EXPECT_FALSE(g.advance(s, id_of(*tok_, "1")));
 }
 
+// A caption (m2t) is free text: every piece but BOS, words and digits alike, until EOS.
+TEST_F(LlamaGrammar, CaptionsAllowEveryPieceButBos) {
+  CodeGrammar g(*tok_, 16, 3);
+  CodeGrammar::State s = CodeGrammar::start(AnswerLayout::Caption);
+  EXPECT_TRUE(CodeGrammar::free_text(s));
+  EXPECT_FALSE(CodeGrammar::free_text(CodeGrammar::start(AnswerLayout::Time)));
+  const std::vector<int64_t> ids = g.allowed(s);
+  EXPECT_EQ(int64_t(ids.size()), tok_->vocab_size() - 1);
+  EXPECT_EQ(std::find(ids.begin(), ids.end(), tok_->bos_id()), ids.end());
+  for (const char* piece : {"▁a", "▁person", "7", ",", "<0x33>"}) EXPECT_TRUE(g.advance(s, id_of(*tok_, piece))) << piece;
+  EXPECT_FALSE(g.advance(s, tok_->bos_id()));
+  EXPECT_FALSE(s.done);
+  ASSERT_TRUE(g.advance(s, tok_->eos_id()));
+  EXPECT_TRUE(s.done);
+  EXPECT_TRUE(g.allowed(s).empty());
+}
+
 TEST_F(LlamaGrammar, NoRawOrBytePieceIsEverAllowed) {
   CodeGrammar g(*tok_, 300, 4);
   std::set<int64_t> seen;

@@ -4,13 +4,16 @@
 // project's BVH reader (same frames, same root trajectory).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 
 #include "core/atomic_file.h"
+#include "core/error.h"
 #include "core/json.h"
 #include "dataprep/bvh/bvh_reader.h"
 #include "dataprep/npy/npy.h"
+#include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"
 #include "tests/trainer_generate/generate_test_util.h"
 #include "trainer/generate/sample_writer.h"
@@ -100,6 +103,47 @@ TEST(GenerateFiles, EverySampleOpensAndAgrees) {
   // Nothing half-written is left beside the samples.
   for (const auto& e : fs::recursive_directory_iterator(job.output_dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+// m2t: a random model answers a motion's codes with free text (no code grammar), cut at
+// generate.max_caption_tokens, not at max_new_tokens; the sample is the motion captioned
+// with caption.txt beside it, and sample.json / the index carry the caption.
+TEST(GenerateFiles, CaptionsAreFreeTextBesideTheMotionCaptioned) {
+  MG_REQUIRE_FIXTURES();
+  test::TempDir tmp("gen-captions");
+  test::TinyWorld w = test::make_tiny_world(tmp.path(), test::llama_tokenizer_path(), 16, 6);
+  GenerateJob job = test::tiny_job(w);
+  job.opts.max_new_tokens = 3;
+  job.opts.max_caption_tokens = 9;
+  job.opts.render = false;
+  const PromptSpec caption{"cap", "", TaskKind::M2T, {5, 17, 250, 17}};
+  const PromptSpec t2m{"walk", "a person walks forward.", TaskKind::T2M, {}};
+  const auto results = run_generate(job, {caption, t2m});
+  ASSERT_EQ(results.size(), 2u);
+  const SampleResult& c = results[0];
+  EXPECT_EQ(c.codes, caption.condition);  // the motion captioned, not an answer's codes
+  EXPECT_EQ(int64_t(c.features.size()), 4 * 4 * 263);
+  // A random model over 32000 pieces does not end within 9 tokens; its caption is text.
+  EXPECT_FALSE(c.ended);
+  EXPECT_FALSE(c.strict_ok);
+  EXPECT_NE(c.error.find("max_caption_tokens"), std::string::npos) << c.error;
+  const std::vector<int> ids = Tokenizer(w.tokenizer).encode(c.answer);
+  EXPECT_GT(ids.size(), 3u) << c.answer;  // more than max_new_tokens: the caption's own limit
+  EXPECT_LE(ids.size(), 12u) << c.answer;
+  EXPECT_TRUE(std::any_of(c.answer.begin(), c.answer.end(), [](char ch) { return !std::isdigit(static_cast<unsigned char>(ch)) && ch != ','; }))
+      << c.answer;
+  EXPECT_EQ(read_file(c.dir + "/caption.txt"), c.answer + "\n");
+  const Json s = Json::parse(read_file(c.dir + "/sample.json"));
+  EXPECT_EQ(s.at("caption").as_string(), c.answer);
+  EXPECT_EQ(s.at("answer_order").as_string(), "caption");
+  EXPECT_EQ(sample_index_entry(c).at("caption").as_string(), c.answer);
+  EXPECT_FALSE(sample_index_entry(results[1]).contains("caption"));
+  EXPECT_LE(results[1].codes.size(), 3u);  // the t2m answer keeps max_new_tokens
+  // The same prompt gives the same caption; a caption task with text is refused.
+  EXPECT_EQ(run_generate(job, {caption}, false)[0].answer, c.answer);
+  PromptSpec texted = caption;
+  texted.text = "a person walks.";
+  EXPECT_THROW(run_generate(job, {texted}, false), Error);
 }
 
 // instruct.reversed_tasks: the model's answer (the same text, the prompt being the same)

@@ -6,7 +6,10 @@ std::vector<Answer> GeneratorAnswers::answer(const std::vector<EvalPrompt>& prom
   std::vector<PromptSpec> specs;
   for (const auto& p : prompts) specs.push_back(p.prompt);
   std::vector<Answer> out;
-  for (SampleResult& r : generator_.generate(specs)) out.push_back({std::move(r.codes), r.strict_ok});
+  for (SampleResult& r : generator_.generate(specs)) {
+    const bool caption = task_answers_text(r.prompt.task);
+    out.push_back({std::move(r.codes), r.strict_ok, caption ? std::move(r.answer) : std::string()});
+  }
   return out;
 }
 

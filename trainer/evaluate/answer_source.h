@@ -4,6 +4,7 @@
 // be checked against known answers.
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "trainer/evaluate/eval_prompts.h"
@@ -12,8 +13,10 @@
 namespace mg {
 
 struct Answer {
-  std::vector<int64_t> codes;  // the parsed codes (may be empty)
-  bool parsed = false;         // the answer was a well-formed code list ending in EOS
+  std::vector<int64_t> codes;  // the parsed codes (may be empty); m2t: the motion captioned
+  bool parsed = false;         // the answer was a well-formed code list (m2t: a caption)
+                               // ending in EOS
+  std::string text;            // m2t: the caption ("" for the other tasks)
 };
 
 class AnswerSource {

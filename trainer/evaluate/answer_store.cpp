@@ -46,6 +46,7 @@ std::optional<std::vector<Answer>> AnswerStore::load(const std::string& part, si
       if (v < 0) throw bad_input("negative code").file(path).field(what + ".codes");
       out[i].codes.push_back(v);
     }
+    if (r.contains("text")) out[i].text = r.at("text").as_string(what + ".text");
   }
   return out;
 }
@@ -62,6 +63,7 @@ void AnswerStore::save(const std::string& part, const std::vector<Answer>& answe
     Json r = Json::object();
     r["parsed"] = a.parsed;
     r["codes"] = Json::array_of(a.codes);
+    if (!a.text.empty()) r["text"] = a.text;
     rows.push_back(std::move(r));
   }
   j["answers"] = std::move(rows);

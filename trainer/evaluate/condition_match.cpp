@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/error.h"
+
 #include "trainer/generate/sample_writer.h"
 
 namespace mg {
@@ -17,7 +19,7 @@ bool ends_with(const std::vector<int64_t>& a, const int64_t* c, size_t n) {
 
 bool reproduces_condition(TaskKind task, const std::vector<int64_t>& answer, const std::vector<int64_t>& condition,
                           int init_codes, int last_codes) {
-  switch (task) {
+  switch (condition_shape(task)) {
     case TaskKind::T2M:
       return true;
     case TaskKind::Init:
@@ -32,8 +34,10 @@ bool reproduces_condition(TaskKind task, const std::vector<int64_t>& answer, con
       return starts_with(answer, condition.data(), first) &&
              ends_with(answer, condition.data() + condition.size() - last, last);
     }
+    default:
+      break;
   }
-  return false;
+  throw internal_error(std::string("reproduces_condition: task ") + task_name(task) + " answers no pose condition");
 }
 
 }  // namespace mg

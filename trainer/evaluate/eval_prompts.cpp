@@ -14,12 +14,14 @@ EvalPrompt make_prompt(const std::vector<EvalItem>& items, size_t i, TaskKind ta
   EvalPrompt p;
   p.item = i;
   p.caption = caption_of(it, seed, rep, i);
-  p.prompt.text = it.captions[p.caption];
+  if (task_has_caption(task)) p.prompt.text = it.captions[p.caption];
   p.prompt.task = task;
   p.prompt.name = "r" + std::to_string(rep) + "_g" + std::to_string(generation) + "_" + task_name(task) + "_" +
                   std::to_string(i);
   p.prompt.seed_key = eval_seed_key(rep, i, task, generation);
-  if (task != TaskKind::T2M) {
+  if (task == TaskKind::M2T) {
+    p.prompt.condition = it.codes;
+  } else if (task != TaskKind::T2M) {
     SplitMix64 rng(seed, {kConditionStream, uint64_t(rep), uint64_t(i), uint64_t(task)});
     const std::vector<int16_t> c16(it.codes.begin(), it.codes.end());
     if (task == TaskKind::Key) {
@@ -52,6 +54,13 @@ std::vector<EvalPrompt> repeat_prompts(const std::vector<EvalItem>& items, const
     out.push_back(make_prompt(items, i, TaskKind::T2M, rep, 0, seed, instruct));
     for (TaskKind t : tasks) out.push_back(make_prompt(items, i, t, rep, 0, seed, instruct));
   }
+  return out;
+}
+
+std::vector<EvalPrompt> caption_prompts(const std::vector<EvalItem>& items, int64_t rep, uint64_t seed,
+                                        const InstructOptions& instruct) {
+  std::vector<EvalPrompt> out;
+  for (size_t i = 0; i < items.size(); ++i) out.push_back(make_prompt(items, i, TaskKind::M2T, rep, 0, seed, instruct));
   return out;
 }
 

@@ -27,6 +27,10 @@ size_t caption_of(const EvalItem& item, uint64_t seed, int64_t rep, size_t index
 std::vector<EvalPrompt> repeat_prompts(const std::vector<EvalItem>& items, const std::vector<TaskKind>& tasks,
                                        int64_t rep, uint64_t seed, const InstructOptions& instruct);
 
+// The m2t prompts of repeat `rep`: one per item, the item's codes to caption.
+std::vector<EvalPrompt> caption_prompts(const std::vector<EvalItem>& items, int64_t rep, uint64_t seed,
+                                        const InstructOptions& instruct);
+
 // `generations` prompts per item of `chosen` for MultiModality: the same caption and
 // condition each time (repeat 0's), distinct sampling streams.
 std::vector<EvalPrompt> multimodality_prompts(const std::vector<EvalItem>& items, const std::vector<size_t>& chosen,

@@ -17,6 +17,8 @@
 #include "dataprep/motion/normalization.h"
 #include "dataprep/motion/recovery.h"
 #include "trainer/distributed/run_agreed.h"
+#include "dataprep/synthetic/caption_family.h"
+#include "trainer/evaluate/caption_metrics.h"
 #include "trainer/evaluate/condition_match.h"
 #include "trainer/evaluate/pose_consistency.h"
 #include "trainer/evaluate/report.h"
@@ -55,15 +57,20 @@ std::vector<int64_t> codes_or_fallback(const Answer& a, int64_t max_codes) {
   return a.codes.empty() ? std::vector<int64_t>(size_t(max_codes), 1) : a.codes;
 }
 
-PoseError task_error(TaskKind task, const FeatureSeq& gen, const FeatureSeq& gt, const std::vector<int64_t>& keys) {
-  switch (task) {
+// Recon / Vel of a pose task's motion against the ground truth at the prompt's condition.
+PoseError task_error(const EvalPrompt& p, const FeatureSeq& gen, const FeatureSeq& gt) {
+  switch (p.prompt.task) {
     case TaskKind::Init: return initial_pose_error(gen, gt);
     case TaskKind::Last: return last_pose_error(gen, gt);
-    case TaskKind::Key: return key_pose_error(gen, gt, keys);
-    case TaskKind::Inbetween: return inbetween_pose_error(gen, gt);
-    case TaskKind::T2M: break;
+    case TaskKind::Key: return key_pose_error(gen, gt, p.key_positions);
+    case TaskKind::Inbetween:
+    case TaskKind::InbetweenNoText: return inbetween_pose_error(gen, gt);
+    case TaskKind::Predict:
+    case TaskKind::PredictNoText: return prefix_pose_error(gen, gt, int64_t(p.prompt.condition.size()));
+    case TaskKind::T2M:
+    case TaskKind::M2T: break;
   }
-  throw internal_error("no pose error for t2m");
+  throw internal_error(std::string("no pose error for ") + task_name(p.prompt.task));
 }
 
 // A motion of report.html from feature rows (frames, D) in feature units.
@@ -82,6 +89,12 @@ ReportFigure report_figure(const std::string& label, const std::vector<float>& r
 // drew, or the fixed windows of the other tasks (which draw nothing).
 std::vector<int64_t> truth_condition_frames(const EvalPrompt& p, size_t codes, int d, const InstructOptions& instruct) {
   if (p.prompt.task == TaskKind::Key) return frames_of_windows(p.key_positions, d);
+  // The predict tasks drew their prefix: it is the condition's length.
+  if (condition_shape(p.prompt.task) == TaskKind::Init && p.prompt.task != TaskKind::Init) {
+    std::vector<int64_t> windows;
+    for (size_t w = 0; w < p.prompt.condition.size(); ++w) windows.push_back(int64_t(w));
+    return frames_of_windows(windows, d);
+  }
   SplitMix64 unused(0);
   return frames_of_windows(condition_positions(p.prompt.task, codes, instruct, unused), d);
 }
@@ -93,8 +106,12 @@ std::string row_name(TaskKind t) {
     case TaskKind::Last: return "Text + last pose";
     case TaskKind::Key: return "Text + key poses";
     case TaskKind::Inbetween: return "Text + initial and last poses";
+    case TaskKind::Predict: return "Text + first poses";
+    case TaskKind::PredictNoText: return "First poses";
+    case TaskKind::InbetweenNoText: return "Initial and last poses";
+    case TaskKind::M2T: break;
   }
-  return "";
+  throw internal_error(std::string("no motion row for ") + task_name(t));
 }
 
 // The answers of one part of the evaluation: the stored ones of an earlier run, or
@@ -156,21 +173,34 @@ class Scorer {
   // between two halves of a few hundred motions measures the sample size, not the
   // motions), R-Precision and MM-Dist against the repeat's captions, Diversity.
   std::map<std::string, double> score(const torch::Tensor& emb, uint64_t seed, bool real) const {
-    std::map<std::string, double> m;
+    std::map<std::string, double> m = retrieval(texts_, emb);
     if (!real) m["FID"] = frechet_distance(gt_, emb);
-    const RetrievalScore r = score_retrieval(texts_.index_select(0, order_), emb.index_select(0, order_),
-                                             int(o_.batch), "evaluate.batch");
-    m["R-Precision top-1"] = r.top1;
-    m["R-Precision top-2"] = r.top2;
-    m["R-Precision top-3"] = r.top3;
-    m["MM-Dist"] = r.mm_dist;
     m["Diversity"] = diversity(emb, int(o_.diversity_pairs), seed_for(seed, {kDiversityStream}));
     return m;
   }
 
+
   const torch::Tensor& ground_truth() const { return gt_; }
 
+  // R-Precision and MM-Dist of generated captions against the motions they describe
+  // (TM2T's captioning protocol), in the repeat's pools.
+  std::map<std::string, double> score_captions(const std::vector<std::string>& captions) const {
+    std::vector<std::vector<TaggedWord>> words;
+    for (const std::string& c : captions) words.push_back(caption_words(c, ""));
+    return retrieval(ev_.embed_texts(words), gt_);
+  }
+  // The same for the repeat's reference captions: the ceiling.
+  std::map<std::string, double> score_reference_captions() const { return retrieval(texts_, gt_); }
+
  private:
+  // Texts against motions, item i's text with item i's motion, in the repeat's pools.
+  std::map<std::string, double> retrieval(const torch::Tensor& texts, const torch::Tensor& motions) const {
+    const RetrievalScore r = score_retrieval(texts.index_select(0, order_), motions.index_select(0, order_),
+                                             int(o_.batch), "evaluate.batch");
+    return {{"R-Precision top-1", r.top1}, {"R-Precision top-2", r.top2}, {"R-Precision top-3", r.top3},
+            {"MM-Dist", r.mm_dist}};
+  }
+
   TextMotionEvaluator& ev_;
   const std::vector<EvalItem>& items_;
   const EvaluateOptions& o_;
@@ -199,15 +229,53 @@ EvaluateReport stopped_report() {
   return r;
 }
 
+// One repeat's captions (m2t answers, in item order) scored into `acc` (metric -> per
+// repeat; the reference captions' retrieval scores under "reference <metric>"), the first
+// `samples` kept for the report.
+void score_caption_repeat(const EvaluationInputs& in, const std::vector<Answer>& said, const Scorer* scorer,
+                          int64_t samples, std::map<std::string, std::vector<double>>& acc, CaptionEvaluation& out) {
+  std::vector<std::string> generated;
+  std::vector<std::vector<std::string>> references;
+  for (size_t i = 0; i < said.size(); ++i) {
+    generated.push_back(said[i].text);
+    references.push_back(in.items[i].captions);
+    out.parse_failures += !said[i].parsed;
+  }
+  const CaptionScores s = score_captions(generated, references);
+  acc["BLEU-1"].push_back(s.bleu1);
+  acc["BLEU-4"].push_back(s.bleu4);
+  acc["ROUGE-L"].push_back(s.rouge_l);
+  acc["CIDEr"].push_back(s.cider);
+  if (in.caption_families) {
+    double hits = 0;
+    for (size_t i = 0; i < said.size(); ++i) {
+      const std::string truth = caption_family(in.items[i].captions[0]);
+      hits += !truth.empty() && caption_family(generated[i]) == truth;
+    }
+    acc["Family match"].push_back(hits / double(said.size()));
+  }
+  if (scorer) {
+    for (const auto& [k, v] : scorer->score_captions(generated)) acc[k].push_back(v);
+    for (const auto& [k, v] : scorer->score_reference_captions()) acc["reference " + k].push_back(v);
+  }
+  for (size_t i = 0; i < said.size() && int64_t(i) < samples; ++i) {
+    CaptionEvaluation::Sample c{generated[i], in.items[i].captions, "", ""};
+    if (in.caption_families) c.family = caption_family(c.generated), c.truth_family = caption_family(c.references[0]);
+    out.samples.push_back(std::move(c));
+  }
+}
+
 }  // namespace
 
 EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source, const EvaluateOptions& o,
                                 const InstructOptions& instruct, const EvaluateResume& resume) {
-  std::vector<TaskKind> tasks;
+  std::vector<TaskKind> tasks;  // the pose tasks
+  bool caption_task = false;
   for (const auto& t : o.tasks) {
     const TaskKind k = parse_task(t);
     if (k == TaskKind::T2M) throw bad_input("lists t2m, which is always evaluated").field("evaluate.tasks");
-    tasks.push_back(k);
+    if (k == TaskKind::M2T) caption_task = true;
+    else tasks.push_back(k);
   }
   const std::vector<EvalItem>& items = in.items;
   const size_t n = items.size(), stride = tasks.size() + 1;
@@ -235,8 +303,11 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
         .field("evaluate.mm_generations")
         .hint("set evaluate.mm_generations >= evaluate.mm_pairs, or evaluate.mm_texts: 0");
   const int64_t mm_items = std::min<int64_t>(o.mm_texts, int64_t(n));
-  Progress progress("evaluate", o.repeats * int64_t(n * stride) + (mm ? mm_items * o.mm_generations * int64_t(stride) : 0),
+  Progress progress("evaluate",
+                    o.repeats * int64_t(n * (stride + (caption_task ? 1 : 0))) +
+                        (mm ? mm_items * o.mm_generations * int64_t(stride) : 0),
                     "answers");
+  std::map<std::string, std::vector<double>> caption_acc;  // metric -> per repeat
 
   // The floor: the VQ-VAE's own reconstruction of the ground-truth codes.
   std::vector<Motion> floor;
@@ -263,9 +334,9 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
         const EvalPrompt& p = prompts[i * stride + 1 + k];
         const Answer& a = answers[i * stride + 1 + k];
         const Motion& g = motions[i * stride + 1 + k];
-        const PoseError c = task_error(tasks[k], {g.norm.data(), g.frames, dim}, gt, p.key_positions);
-        const PoseError t = task_error(tasks[k], text_seq, gt, p.key_positions);
-        const PoseError f = task_error(tasks[k], fl, gt, p.key_positions);
+        const PoseError c = task_error(p, {g.norm.data(), g.frames, dim}, gt);
+        const PoseError t = task_error(p, text_seq, gt);
+        const PoseError f = task_error(p, fl, gt);
         recon[k].push_back(c.recon), vel[k].push_back(c.vel);
         recon_t[k].push_back(t.recon), vel_t[k].push_back(t.vel);
         recon_f[k].push_back(f.recon), vel_f[k].push_back(f.vel);
@@ -300,10 +371,19 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
       const double gap = t.recon_text.back() - t.recon_vq.back();
       t.gap_closed.push_back(gap > 0 ? (t.recon_text.back() - t.recon.back()) / gap : 0.0);
     }
+    if (scorer) {
+      std::vector<size_t> captions;
+      for (size_t i = 0; i < n; ++i) captions.push_back(prompts[i * stride].caption);
+      scorer->begin_repeat(captions, seed_for(in.seed, {kOrderStream, uint64_t(rep)}));
+    }
+    if (caption_task) {
+      const std::vector<EvalPrompt> asked = caption_prompts(items, rep, in.seed, instruct);
+      const std::optional<std::vector<Answer>> said =
+          answers_of(repeat_part(rep) + "-m2t", source, asked, progress, resume);
+      if (!said) return stopped_report();
+      score_caption_repeat(in, *said, scorer.get(), rep == 0 ? o.report_samples : 0, caption_acc, report.captions);
+    }
     if (!scorer) continue;
-    std::vector<size_t> captions;
-    for (size_t i = 0; i < n; ++i) captions.push_back(prompts[i * stride].caption);
-    scorer->begin_repeat(captions, seed_for(in.seed, {kOrderStream, uint64_t(rep)}));
     const uint64_t rep_seed = seed_for(in.seed, {uint64_t(rep)});
     auto add = [&](const std::string& row, const std::map<std::string, double>& m) {
       for (const auto& [k, v] : m) rows[row][k].push_back(v);
@@ -354,6 +434,15 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
     }
   }
   progress.finish();
+  if (caption_task) {
+    CaptionEvaluation& c = report.captions;
+    c.measured = true;
+    c.items = int64_t(n);
+    for (const auto& [name, v] : caption_acc) {
+      const bool reference = name.rfind("reference ", 0) == 0;
+      (reference ? c.reference : c.metrics)[reference ? name.substr(10) : name] = over_repeats(v);
+    }
+  }
   for (size_t k = 0; k < tasks.size(); ++k) {
     const TaskAccum& a = acc[k];
     TaskConsistency t;
@@ -393,6 +482,7 @@ EvaluateReport run_evaluate(const EvaluateJob& job, Communicator& comm) {
   in.std = job.generate.std;
   in.max_codes = job.generate.opts.max_codes;
   in.seed = job.generate.seed;
+  in.caption_families = job.caption_families;
   GeneratorAnswers generated(*generator);
   ShardedAnswers answers(generated, comm);
   if (comm.is_root())

@@ -7,7 +7,9 @@
 //     motions decoded from random codes;
 //   - for every pose task: Recon / Vel with and without the condition and the VQ floor
 //     (Table 5), the share of answers that reproduce the condition at its place, and the
-//     share of the text-only-to-floor gap the condition closes.
+//     share of the text-only-to-floor gap the condition closes;
+//   - for m2t (when listed): BLEU-1/4, ROUGE-L, CIDEr-D of the captions against all
+//     references and, with an evaluator, their R-Precision and MM-Dist (TM2T protocol).
 // Each value is the mean and 95% interval over `repeats`. Writes report.json and
 // report.md into the output folder.
 #include <functional>
@@ -37,6 +39,7 @@ struct EvaluateJob {
   std::string output_dir;
   // Training curves shown in report.html.
   std::vector<ChartGroup> curves;
+  bool caption_families = false;  // EvaluationInputs::caption_families
   // What the answers depend on (the stage's fingerprint): finished parts are kept in
   // <output_dir>/partial/ under it, and a run with the same one continues from them.
   std::string fingerprint;
@@ -65,6 +68,24 @@ struct TaskConsistency {
   int64_t parse_failures = 0, parse_failures_text = 0;
 };
 
+// m2t (docs/method.md#captioning): the generated captions of the test motions against
+// their references.
+struct CaptionEvaluation {
+  bool measured = false;             // m2t was in evaluate.tasks
+  int64_t items = 0, parse_failures = 0;
+  // "BLEU-1", "BLEU-4", "ROUGE-L", "CIDEr"; with an evaluator "R-Precision top-1/2/3" and
+  // "MM-Dist" of the captions against their motions; on synthetic data "Family match".
+  std::map<std::string, MetricValue> metrics;
+  // The same retrieval scores of the reference captions (the evaluator's ceiling).
+  std::map<std::string, MetricValue> reference;
+  struct Sample {
+    std::string generated;
+    std::vector<std::string> references;
+    std::string family, truth_family;  // synthetic data only
+  };
+  std::vector<Sample> samples;       // repeat 0's first evaluate.report_samples items
+};
+
 struct SampleAnswer {
   std::string task, caption;
   std::vector<int64_t> condition, answer, truth;
@@ -79,6 +100,7 @@ struct EvaluateReport {
   std::vector<MotionRow> rows;       // empty without an evaluator
   std::vector<TaskConsistency> tasks;
   std::vector<SampleAnswer> samples;
+  CaptionEvaluation captions;
   std::string evaluator_note;        // why rows are absent
   int64_t items = 0, repeats = 0;
   std::string split = "test";        // where the items come from
@@ -97,6 +119,9 @@ struct EvaluationInputs {
   std::vector<float> mean, std;      // the VQ-VAE normalization
   int64_t max_codes = 49;            // length of the fallback answer for an unparsable one
   uint64_t seed = 1234;
+  // The captions are synthetic (data.source: synthetic): each names the motion's family,
+  // and m2t reports how often a generated caption names its motion's (caption_family.h).
+  bool caption_families = false;
 };
 
 // Preemption (docs/method.md#preemptible-evaluation). `store` keeps and gives back the

@@ -1,5 +1,6 @@
 #include "trainer/evaluate/pose_consistency.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -50,6 +51,19 @@ PoseError window(const FeatureSeq& gen, int64_t s, const FeatureSeq& gt, int64_t
 PoseError initial_pose_error(const FeatureSeq& gen, const FeatureSeq& gt) {
   check(gen, gt);
   return window(gen, 0, gt, 0);
+}
+
+PoseError prefix_pose_error(const FeatureSeq& gen, const FeatureSeq& gt, int64_t codes) {
+  check(gen, gt);
+  if (codes < 1 || 4 * codes > gt.frames) throw bad_input("prefix pose error: the prefix is outside the motion");
+  const int64_t last = gen.frames / 4 - 1;
+  PoseError total;
+  for (int64_t j = 0; j < codes; ++j) {
+    const PoseError e = window(gen, 4 * std::min(j, last), gt, 4 * j);
+    total.recon += e.recon / double(codes);
+    total.vel += e.vel / double(codes);
+  }
+  return total;
 }
 
 PoseError last_pose_error(const FeatureSeq& gen, const FeatureSeq& gt) {

@@ -63,6 +63,73 @@ std::string scope_of(const EvaluateReport& r) {
          (r.repeats > 1 ? "; values are mean ± 95% interval over repeats" : "");
 }
 
+// The m2t tables: the scores of the generated captions beside the reference captions'
+// retrieval scores, and the first repeat's captions beside their references.
+std::vector<ReportTable> caption_tables(const CaptionEvaluation& c, int reps, int64_t pool) {
+  const bool families = c.metrics.count("Family match") > 0;
+  ReportTable scores{"Motion-to-text captioning (m2t)", "", {"captions", "R-Precision top-1 ↑", "top-3 ↑", "MM-Dist ↓",
+                     "BLEU-1 ↑", "BLEU-4 ↑", "ROUGE-L ↑", "CIDEr-D ↑"}, {}};
+  if (families) scores.header.push_back("family match ↑");
+  auto cell = [&](const std::map<std::string, MetricValue>& m, const char* k, bool pct = false) {
+    auto it = m.find(k);
+    if (it == m.end()) return std::string("–");
+    return pct ? percent(it->second, reps) : fmt(it->second, reps);
+  };
+  for (int row = 0; row < 2; ++row) {
+    const auto& m = row == 0 ? c.metrics : c.reference;
+    std::vector<std::string> cells = {row == 0 ? "Generated" : "Reference captions", cell(m, "R-Precision top-1"),
+                                      cell(m, "R-Precision top-3"), cell(m, "MM-Dist"), cell(m, "BLEU-1"),
+                                      cell(m, "BLEU-4"), cell(m, "ROUGE-L"), cell(m, "CIDEr")};
+    if (families) cells.push_back(cell(m, "Family match", true));
+    scores.rows.push_back(cells);
+  }
+  scores.note = "Each test motion's codes captioned once per repeat (" + std::to_string(c.parse_failures) +
+                " caption(s) without EOS or empty). BLEU (corpus, as nltk), ROUGE-L and CIDEr-D (as pycocoevalcap) "
+                "against all the motion's reference captions; R-Precision (pools of " + std::to_string(pool) +
+                ") and MM-Dist of the captions against their motions with the evaluator, the reference captions' "
+                "beside them as the ceiling.";
+  if (families)
+    scores.note += " Family match: the share of captions that name the motion's action family (the synthetic "
+                   "data's captions all name it).";
+  std::vector<ReportTable> out = {scores};
+  if (!c.samples.empty()) {
+    ReportTable samples{"Generated captions (first repeat)", "", {"generated", "references"}, {}};
+    if (families) samples.header.push_back("family (generated / motion)");
+    for (const CaptionEvaluation::Sample& s : c.samples) {
+      std::string refs;
+      for (const std::string& x : s.references) refs += (refs.empty() ? "" : " / ") + x;
+      std::vector<std::string> cells = {s.generated.empty() ? "(empty)" : s.generated, refs};
+      if (families) cells.push_back((s.family.empty() ? "none" : s.family) + " / " + s.truth_family);
+      samples.rows.push_back(cells);
+    }
+    out.push_back(samples);
+  }
+  return out;
+}
+
+Json caption_json(const CaptionEvaluation& c) {
+  Json j = Json::object();
+  j["items"] = c.items;
+  j["parse_failures"] = c.parse_failures;
+  Json m = Json::object(), ref = Json::object();
+  for (const auto& [k, v] : c.metrics) m[k] = value_json(v);
+  for (const auto& [k, v] : c.reference) ref[k] = value_json(v);
+  j["metrics"] = m;
+  j["reference_captions"] = ref;
+  Json samples = Json::array();
+  for (const CaptionEvaluation::Sample& s : c.samples) {
+    Json o = Json::object();
+    o["generated"] = s.generated;
+    Json refs = Json::array();
+    for (const std::string& x : s.references) refs.push_back(x);
+    o["references"] = refs;
+    if (!s.truth_family.empty()) o["family"] = s.family, o["motion_family"] = s.truth_family;
+    samples.push_back(o);
+  }
+  j["samples"] = samples;
+  return j;
+}
+
 }  // namespace
 
 std::vector<ReportTable> report_tables(const EvaluateReport& r) {
@@ -116,9 +183,12 @@ std::vector<ReportTable> report_tables(const EvaluateReport& r) {
     ReportTable samples{"Sample answers (first repeat)", "", {"task", "caption", "condition", "answer", "ground truth",
                         "reproduced"}, {}};
     for (const SampleAnswer& s : r.samples)
-      samples.rows.push_back({s.task, s.caption, codes_text(s.condition), codes_text(s.answer), codes_text(s.truth),
-                              s.reproduced ? "yes" : "no"});
+      samples.rows.push_back({s.task, s.caption.empty() ? "(none)" : s.caption, codes_text(s.condition),
+                              codes_text(s.answer), codes_text(s.truth), s.reproduced ? "yes" : "no"});
     tables.push_back(samples);
+  }
+  if (r.captions.measured) {
+    for (ReportTable& t : caption_tables(r.captions, reps, r.pool)) tables.push_back(std::move(t));
   }
   return tables;
 }
@@ -220,6 +290,7 @@ void write_report(const std::string& dir, const EvaluateReport& r, const ReportP
     samples.push_back(o);
   }
   j["samples"] = samples;
+  if (r.captions.measured) j["captioning"] = caption_json(r.captions);
   j["evaluator_note"] = r.evaluator_note;
   j["motiongpt_version"] = build_version();
   write_file_atomically(dir + "/report.json", j.dump(2) + "\n");

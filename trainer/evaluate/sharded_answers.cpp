@@ -9,11 +9,14 @@
 namespace mg {
 namespace {
 
-// An answer as int64 words: parsed, code count, codes.
+// An answer as int64 words: parsed, code count, codes, text bytes, the text one byte a
+// word (captions are short).
 void pack(const Answer& a, std::vector<int64_t>& out) {
   out.push_back(a.parsed ? 1 : 0);
   out.push_back(int64_t(a.codes.size()));
   out.insert(out.end(), a.codes.begin(), a.codes.end());
+  out.push_back(int64_t(a.text.size()));
+  for (unsigned char c : a.text) out.push_back(int64_t(c));
 }
 
 }  // namespace
@@ -48,6 +51,11 @@ std::vector<Answer> ShardedAnswers::answer(const std::vector<EvalPrompt>& prompt
       if (at + count > buffer.size()) throw internal_error("ShardedAnswers: a truncated answer from rank " + std::to_string(root));
       a.codes.assign(buffer.begin() + long(at), buffer.begin() + long(at + count));
       at += count;
+      if (at + 1 > buffer.size()) throw internal_error("ShardedAnswers: a truncated answer from rank " + std::to_string(root));
+      const size_t bytes = size_t(buffer[at++]);
+      if (at + bytes > buffer.size()) throw internal_error("ShardedAnswers: a truncated text from rank " + std::to_string(root));
+      for (size_t k = 0; k < bytes; ++k) a.text += char(buffer[at + k]);
+      at += bytes;
     }
     if (at != buffer.size()) throw internal_error("ShardedAnswers: rank " + std::to_string(root) + " sent extra answers");
   }

@@ -99,7 +99,9 @@ MicroBatch make_micro_batch(const InstructionSplit& split, const std::vector<int
       tgt[b][t - 1] = src[t];
       ++mb.loss_tokens;
     }
-    if (answers) shape_answer(mb, tok[b], *answers, src, L, answer, b * T, uint64_t(i));
+    // A caption (m2t) is text, not codes: neither noised nor weighted.
+    if (answers && !task_answers_text(TaskKind(split.task[size_t(i)])))
+      shape_answer(mb, tok[b], *answers, src, L, answer, b * T, uint64_t(i));
     mb.real_tokens += L;
   }
   mb.tokens = tokens.to(device);

@@ -32,6 +32,7 @@ struct MicroBatch {
 
 // How fine-tuning shows the answers to the model (docs/method.md#answer-noise and
 // #key-list-weight).
+// Both apply to the code answers only, never to an m2t caption.
 // noise (finetune.answer_noise): each input token of an answer (EOS excluded) that is a
 //   code token becomes, with this probability, a code token of the same form drawn
 //   uniformly (a bare code for a bare one, a comma-led one for a comma-led one, so the

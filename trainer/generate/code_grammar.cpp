@@ -6,7 +6,8 @@
 namespace mg {
 
 CodeGrammar::CodeGrammar(const Tokenizer& tok, int64_t codebook_size, int64_t max_codes)
-    : eos_(tok.eos_id()), codebook_size_(codebook_size), max_codes_(max_codes) {
+    : eos_(tok.eos_id()), bos_(tok.bos_id()), vocab_(tok.vocab_size()), codebook_size_(codebook_size),
+      max_codes_(max_codes) {
   if (codebook_size < 1 || max_codes < 1) throw internal_error("CodeGrammar: bad limits");
   for (int id = 0; id < tok.vocab_size(); ++id) {
     // The raw piece, not its decoding: "▁3" decodes to "3" at the start of a text but
@@ -104,6 +105,11 @@ bool CodeGrammar::may_end(const State& s) const {
 std::vector<int64_t> CodeGrammar::allowed(const State& s) const {
   std::vector<int64_t> ids;
   if (s.done) return ids;
+  if (free_text(s)) {
+    for (int64_t id = 0; id < vocab_; ++id)
+      if (id != bos_) ids.push_back(id);
+    return ids;
+  }
   for (const auto& [id, text] : pieces_) {
     State t = s;
     if (simulate(t, text)) ids.push_back(id);
@@ -114,6 +120,11 @@ std::vector<int64_t> CodeGrammar::allowed(const State& s) const {
 
 bool CodeGrammar::advance(State& s, int64_t id) const {
   if (s.done) return false;
+  if (free_text(s)) {
+    if (id < 0 || id >= vocab_ || id == bos_) return false;
+    s.done = id == eos_;
+    return true;
+  }
   if (id == eos_) {
     if (!may_end(s)) return false;
     if (s.value >= 0) s.codes += 1;

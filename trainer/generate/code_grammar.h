@@ -10,7 +10,8 @@
 // unopened run keeps room for its key), not the list. For every tokenizer
 // piece made only of digits, commas and ';' the grammar simulates the piece character by
 // character, so any vocabulary works (LLaMA splits digits into single tokens; a BPE with
-// multi-digit pieces is handled too).
+// multi-digit pieces is handled too). A caption answer (m2t) is free text: every piece
+// but BOS, until EOS.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -39,6 +40,8 @@ class CodeGrammar {
     std::string lead;              // its digits still to come
   };
   static State start(AnswerLayout layout);
+  // Whether `s` is a caption's (free text: no constraint but BOS).
+  static bool free_text(const State& s) { return s.layout == AnswerLayout::Caption; }
   // Whether the vocabulary can spell a key-list answer (has a piece holding ';').
   bool can_spell_keys_first() const { return has_separator_; }
 
@@ -47,6 +50,7 @@ class CodeGrammar {
   // Advances `s` by token `id`; false (and `s` unchanged) if the token is not allowed.
   bool advance(State& s, int64_t id) const;
   int64_t eos_id() const { return eos_; }
+  int64_t bos_id() const { return bos_; }
   // Candidate tokens (pieces of digits and commas), for tests.
   const std::vector<std::pair<int64_t, std::string>>& candidates() const { return pieces_; }
 
@@ -54,7 +58,7 @@ class CodeGrammar {
   bool simulate(State& s, const std::string& text) const;
   bool may_end(const State& s) const;
   std::vector<std::pair<int64_t, std::string>> pieces_;  // (id, text)
-  int64_t eos_, codebook_size_, max_codes_;
+  int64_t eos_, bos_, vocab_, codebook_size_, max_codes_;
   bool has_separator_ = false;
 };
 

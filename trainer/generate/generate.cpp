@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "core/strings.h"
 #include "dataprep/instruct/prompt_template.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "trainer/generate/answer_parser.h"
@@ -25,7 +26,9 @@ void validate(const std::vector<PromptSpec>& prompts, int64_t codebook) {
   if (prompts.empty()) throw bad_input("no prompts to generate");
   std::set<std::string> names;
   for (const auto& p : prompts) {
-    if (p.text.empty()) throw bad_input("empty motion description").field(p.name);
+    if (task_has_caption(p.task) && p.text.empty()) throw bad_input("empty motion description").field(p.name);
+    if (!task_has_caption(p.task) && !p.text.empty())
+      throw bad_input(std::string("task ") + task_name(p.task) + " takes no motion description").field(p.name);
     if (!names.insert(p.name).second) throw bad_input("duplicate sample name").field(p.name);
     if (p.task != TaskKind::T2M && p.condition.empty())
       throw bad_input(std::string("task ") + task_name(p.task) + " needs condition codes").field(p.name);
@@ -43,9 +46,22 @@ std::string prompt_text(const PromptSpec& p) {
   return render_prompt(task_instruction(p.task), task_input(p.task, p.text, cond));
 }
 
+// A caption answer (m2t): its text, and the motion it describes as its codes.
+SampleResult parse_caption(const PromptSpec& prompt, const GeneratedTokens& out, const Tokenizer& tokenizer) {
+  SampleResult r;
+  r.prompt = prompt;
+  r.ended = out.ended;
+  r.answer = trim(tokenizer.decode(std::vector<int>(out.tokens.begin(), out.tokens.end())));
+  r.codes = prompt.condition;
+  r.strict_ok = r.ended && !r.answer.empty();
+  r.error = !r.ended ? "no EOS within generate.max_caption_tokens" : r.answer.empty() ? "empty caption" : "";
+  return r;
+}
+
 // One answer's text and codes in time order; not yet decoded.
 SampleResult parse_answer(const PromptSpec& prompt, const GeneratedTokens& out, const Tokenizer& tokenizer,
                           const GenerateJob& job) {
+  if (task_answers_text(prompt.task)) return parse_caption(prompt, out, tokenizer);
   SampleResult r;
   r.prompt = prompt;
   r.ended = out.ended;
@@ -125,6 +141,7 @@ std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec
     const int64_t n = p.task == TaskKind::Key ? job.opts.key_candidates : 1;
     for (int64_t c = 0; c < n; ++c) {
       gen.grammar_start_of.push_back(CodeGrammar::start(job.layouts.of(p.task)));
+      gen.max_new_tokens_of.push_back(task_answers_text(p.task) ? job.opts.max_caption_tokens : job.opts.max_new_tokens);
       ids.push_back(row);
       seeds.push_back(c == 0 ? seed_for(job.seed, {p.seed_key}) : seed_for(job.seed, {p.seed_key, uint64_t(c)}));
     }

@@ -3,7 +3,9 @@
 // LLaMA -> features -> joints -> files people open. Per sample, in <output>/<name>/:
 //   codes.npy (L) int64, features.npy (4L, D) float32 (HumanML3D-compatible, not
 //   normalized), joints.npy (4L, J, 3) float32 metres, motion.bvh, motion.gif,
-//   strip.png, sample.json (prompt, answer text, parse status, condition frames).
+//   strip.png, sample.json (prompt, answer text, parse status, condition frames); an m2t
+//   sample (a motion's codes in, its caption out) has the files of the motion captioned
+//   and caption.txt.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -47,9 +49,9 @@ struct GenerateJob {
 
 struct SampleResult {
   PromptSpec prompt;
-  std::string answer;               // decoded answer text
+  std::string answer;               // decoded answer text (m2t: the caption)
   std::vector<int64_t> codes;       // parsed codes in time order (lenient fallback when
-                                    // strict failed)
+                                    // strict failed); m2t: the motion captioned
   bool strict_ok = false;
   bool ended = false;               // EOS produced
   std::string error;                // strict parse failure reason
@@ -89,9 +91,11 @@ class MotionGenerator {
 std::vector<SampleResult> run_generate(const GenerateJob& job, const std::vector<PromptSpec>& prompts,
                                        bool write_files = true);
 
-// Reads a JSON-lines prompt file: one object per line with "text", optional "task"
-// (t2m|init|last|key|inbetween), "codes" (list or "12,5" string), "name". Blank lines
-// are skipped; an empty file or a bad line is an mg::Error naming the file and line.
+// Reads a JSON-lines prompt file: one object per line with "text" (none for the tasks
+// without a caption: m2t, predict_notext, inbetween_notext), optional "task" (any task
+// name, t2m by default), "codes" (list or "12,5" string: the condition, or for m2t the
+// motion to caption), "name". Blank lines are skipped; an empty file or a bad line is an
+// mg::Error naming the file and line.
 std::vector<PromptSpec> read_prompt_file(const std::string& path, int64_t codebook_size);
 
 }  // namespace mg

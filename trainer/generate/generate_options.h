@@ -20,6 +20,7 @@ struct GenerateOptions {
   double top_p = 1.0;                // nucleus; 1 = off
   int64_t max_new_tokens = 200;
   int64_t max_codes = 49;            // longest answer accepted (196 frames / 4)
+  int64_t max_caption_tokens = 64;   // m2t: a caption ends at EOS or after this many tokens
   bool constrained = true;           // only tokens that keep the answer a valid code list
   // Key prompts: sample this many answers and keep the one whose motion holds its keys
   // best by the VQ-VAE's round trip (docs/method.md#key-candidates); 1 = the plain answer.
@@ -32,7 +33,8 @@ struct GenerateOptions {
   std::string mpirun = "mpirun";
 
   // What the pipeline's generate stage makes: for each task, `samples_per_task` prompts
-  // built from the first test-split motions (their caption; conditions from their codes).
+  // built from the first test-split motions (their caption; conditions from their codes;
+  // m2t captions the motion itself).
   std::vector<std::string> tasks = {"t2m", "init", "last", "key"};
   int64_t samples_per_task = 1;
   std::string split = "test";

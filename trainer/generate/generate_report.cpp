@@ -30,6 +30,8 @@ ReportSample sample_of(const std::string& dir, const Skeleton& sk) {
   s.name = field("name").as_string(path + ": name");
   s.task = field("task").as_string(path + ": task");
   s.caption = field("text").as_string(path + ": text");
+  const bool captioned = s.task == task_name(TaskKind::M2T);
+  if (captioned) s.caption = "generated caption: " + field("caption").as_string(path + ": caption");
   s.parsed = field("parsed").as_bool(path + ": parsed");
   s.error = field("error").as_string(path + ": error");
   s.codes = ints(field("codes"), path + ": codes");
@@ -50,7 +52,7 @@ ReportSample sample_of(const std::string& dir, const Skeleton& sk) {
       throw bad_input("expected (" + std::to_string(joints.shape[0]) + ", " + std::to_string(sk.feature_dim) + ")")
           .file(dir + "/features.npy");
     ReportFigure f;
-    f.label = "generated";
+    f.label = captioned ? "the motion captioned" : "generated";
     f.frames = joints.shape[0];
     f.joints.assign(joints.data.begin(), joints.data.end());
     const std::vector<float> feats(features.data.begin(), features.data.end());

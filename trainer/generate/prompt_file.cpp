@@ -20,8 +20,9 @@ std::vector<PromptSpec> read_prompt_file(const std::string& path, int64_t codebo
     try {
       Json j = Json::parse(line, path);
       PromptSpec p;
-      p.text = j.at("text").as_string("text");
       p.task = j.contains("task") ? parse_task(j.at("task").as_string("task")) : TaskKind::T2M;
+      // The tasks without a caption (m2t, *_notext) take none; the others need one.
+      if (j.contains("text") || task_has_caption(p.task)) p.text = j.at("text").as_string("text");
       if (j.contains("codes")) {
         const Json& c = j.at("codes");
         if (c.is_string()) {

@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.h"
 #include "core/build_info.h"
+#include "core/error.h"
 #include "core/json.h"
 #include "dataprep/bvh/bvh_writer.h"
 #include "dataprep/motion/skeleton.h"
@@ -21,8 +22,9 @@ std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>
   std::vector<int64_t> out;
   const int64_t windows = int64_t(codes.size());
   const int64_t n = int64_t(condition.size());
-  switch (task) {
-    case TaskKind::T2M: break;
+  switch (condition_shape(task)) {
+    case TaskKind::T2M:
+    case TaskKind::M2T: break;
     case TaskKind::Init:
       for (int64_t w = 0; w < std::min(n, windows); ++w) out.push_back(w);
       break;
@@ -37,6 +39,8 @@ std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>
       for (int64_t w = 0, k = 0; w < windows && k < n; ++w)
         if (codes[size_t(w)] == condition[size_t(k)]) out.push_back(w), ++k;
       break;
+    default:
+      throw internal_error(std::string("condition_windows: no shape for task ") + task_name(task));
   }
   return out;
 }
@@ -62,7 +66,7 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
       RenderOptions ro;
       ro.width = ro.height = job.opts.render_size;
       ro.fps = job.fps;
-      ro.title = r.prompt.text;
+      ro.title = task_answers_text(r.prompt.task) ? r.answer : r.prompt.text;
       ro.highlight = highlight;
       write_motion_gif(dir + "/motion.gif", r.joints.data(), frames, sk, ro);
       write_motion_strip(dir + "/strip.png", r.joints.data(), frames, sk, ro);
@@ -76,6 +80,10 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
   j["codes"] = Json::array_of(r.codes);
   j["condition_frames"] = Json::array_of(highlight);
   j["answer"] = r.answer;
+  if (task_answers_text(r.prompt.task)) {
+    j["caption"] = r.answer;
+    write_file_atomically(dir + "/caption.txt", r.answer + "\n");
+  }
   // How `answer` lists the codes (docs/formats.md#samplejson); `codes` is in time order.
   j["answer_order"] = layout_name(job.layouts.of(r.prompt.task));
   j["parsed"] = r.strict_ok;
@@ -93,6 +101,7 @@ Json sample_index_entry(const SampleResult& r) {
   j["name"] = r.prompt.name;
   j["task"] = task_name(r.prompt.task);
   j["text"] = r.prompt.text;
+  if (task_answers_text(r.prompt.task)) j["caption"] = r.answer;
   j["parsed"] = r.strict_ok;
   j["codes"] = int64_t(r.codes.size());
   j["dir"] = r.dir;

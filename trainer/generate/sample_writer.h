@@ -12,15 +12,16 @@ namespace mg {
 // folder's sample.json is written last.
 std::string write_sample(const GenerateJob& job, const SampleResult& r);
 
-// The index entry of a sample: {name, task, text, parsed, codes (count), dir}.
+// The index entry of a sample: {name, task, text, [caption (m2t)], parsed, codes (count), dir}.
 Json sample_index_entry(const SampleResult& r);
 // <output_dir>/index.json, the entries in order, written atomically.
 void write_sample_index(const std::string& output_dir, const std::vector<Json>& entries);
 
 // Windows (code positions) of a generated motion, codes in time order, that show the
-// pose condition: the first / last ones for init / last / inbetween, and for key the
-// windows where the answer holds the key codes in order (the first such match; keys it
-// does not reach are not marked).
+// pose condition: the first / last ones for init / last / inbetween (predict as init,
+// inbetween_notext as inbetween), and for key the windows where the answer holds the key
+// codes in order (the first such match; keys it does not reach are not marked); none
+// for t2m and m2t (whose condition is the whole motion).
 std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>& codes,
                                        const std::vector<int64_t>& condition);
 // The frames of those windows, `downsample` frames each.

@@ -30,7 +30,7 @@ std::vector<PromptSpec> split_prompts(const std::string& motions_path, const std
       if (cap < 0 || codes.length(s) == 0) continue;
       PromptSpec p;
       p.name = name + "_" + codes.ids[size_t(s)];
-      p.text = m.caption_text[size_t(cap)];
+      if (task_has_caption(task)) p.text = m.caption_text[size_t(cap)];
       p.task = task;
       const int16_t* seq = codes.codes.data() + codes.offsets[size_t(s)];
       const size_t length = size_t(codes.length(s));
@@ -39,8 +39,11 @@ std::vector<PromptSpec> split_prompts(const std::string& motions_path, const std
       if (task != TaskKind::T2M && p.condition.empty()) continue;
       if (sources) {
         SplitMix64 same(seed, {uint64_t(s), uint64_t(task), 99});  // the draw choose_condition made
+        // An m2t prompt's condition is the whole motion: no frames to mark.
+        const std::vector<size_t> shown =
+            task_answers_text(task) ? std::vector<size_t>() : condition_positions(task, length, instruct, same);
         sources->push_back({codes.motion[size_t(s)], codes.start[size_t(s)], int64_t(length) * codes.downsample,
-                            frames_of_windows(condition_positions(task, length, instruct, same), codes.downsample)});
+                            frames_of_windows(shown, codes.downsample)});
       }
       p.seed_key = uint64_t(prompts.size());
       prompts.push_back(std::move(p));

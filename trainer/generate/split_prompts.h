@@ -22,8 +22,9 @@ struct PromptSource {
 
 // For each of opts.tasks, opts.samples_per_task prompts from the first motions of split
 // opts.split (in codes.h5 order) that have a caption and codes: the motion's first
-// caption is the text, and the condition is drawn from its codes by the rule `instruct`
-// uses (instruct options, seeded by (seed, motion, task)). Named "<task>_<motion id>".
+// caption is the text (none for the tasks without one), and the condition is drawn from
+// its codes by the rule `instruct` uses (instruct options, seeded by (seed, motion,
+// task); m2t: all its codes). Named "<task>_<motion id>".
 // mg::Error (BadInput) naming codes.h5 when the split is missing or yields no prompt.
 // `sources` (optional) receives each prompt's PromptSource, in the same order.
 std::vector<PromptSpec> split_prompts(const std::string& motions_path, const std::string& codes_path,

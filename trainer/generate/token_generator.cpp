@@ -37,6 +37,11 @@ torch::Tensor allowed_mask(const CodeGrammar& g, const std::vector<CodeGrammar::
       mask[int64_t(i)].fill_(true);
       continue;
     }
+    if (CodeGrammar::free_text(states[i])) {  // a caption: all but BOS
+      mask[int64_t(i)].fill_(true);
+      if (g.bos_id() < vocab) m[int64_t(i)][g.bos_id()] = false;
+      continue;
+    }
     for (int64_t id : g.allowed(states[i]))
       if (id < vocab) m[int64_t(i)][id] = true;
   }

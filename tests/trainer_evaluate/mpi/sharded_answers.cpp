@@ -22,6 +22,7 @@ class StubAnswers : public AnswerSource {
       Answer a;
       a.parsed = k % 3 != 0;
       for (int64_t c = 0; c < k % 5; ++c) a.codes.push_back(k * 10 + c);  // some answers empty
+      if (k % 2) a.text = "caption \xc3\xa9 " + std::to_string(k);  // m2t answers: text, any bytes
       out.push_back(a);
     }
     seen += prompts.size();
@@ -50,6 +51,7 @@ TEST(ShardedAnswers, EveryRankGetsTheSingleProcessAnswersInOrder) {
     for (size_t i = 0; i < n; ++i) {
       EXPECT_EQ(got[i].codes, want[i].codes) << "prompt " << i << " of " << n;
       EXPECT_EQ(got[i].parsed, want[i].parsed) << "prompt " << i << " of " << n;
+      EXPECT_EQ(got[i].text, want[i].text) << "prompt " << i << " of " << n;
     }
     // Round robin: rank r answers prompts r, r + W, ...
     EXPECT_EQ(inner.seen, n > r ? (n - r + W - 1) / W : 0) << n;
