@@ -12,6 +12,7 @@ void bind(Binder& b, GenerateOptions& o) {
   b.field("max_new_tokens", o.max_new_tokens).min(int64_t(1));
   b.field("max_codes", o.max_codes).min(int64_t(1));
   b.field("max_caption_tokens", o.max_caption_tokens).min(int64_t(1)).max(int64_t(1024));
+  b.field("caption_temperature", o.caption_temperature).min(0.0).max(100.0);
   b.field("constrained", o.constrained);
   b.field("key_candidates", o.key_candidates).min(int64_t(1)).max(int64_t(64));
   b.field("batch_size", o.batch_size).min(int64_t(1));

@@ -139,8 +139,16 @@ TEST(GenerateFiles, CaptionsAreFreeTextBesideTheMotionCaptioned) {
   EXPECT_EQ(sample_index_entry(c).at("caption").as_string(), c.answer);
   EXPECT_FALSE(sample_index_entry(results[1]).contains("caption"));
   EXPECT_LE(results[1].codes.size(), 3u);  // the t2m answer keeps max_new_tokens
-  // The same prompt gives the same caption; a caption task with text is refused.
+  // Captions are greedy by default (generate.caption_temperature 0): another seed gives
+  // the same caption; sampled, the seed decides.
+  job.seed = 99;
   EXPECT_EQ(run_generate(job, {caption}, false)[0].answer, c.answer);
+  job.opts.caption_temperature = 1.0;
+  const std::string sampled = run_generate(job, {caption}, false)[0].answer;
+  EXPECT_EQ(run_generate(job, {caption}, false)[0].answer, sampled);
+  job.seed = 100;
+  EXPECT_NE(run_generate(job, {caption}, false)[0].answer, sampled);
+  // A caption task with text is refused.
   PromptSpec texted = caption;
   texted.text = "a person walks.";
   EXPECT_THROW(run_generate(job, {texted}, false), Error);

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 #include <sstream>
 
+#include "core/error.h"
 #include "tests/common/test_env.h"
 #include "trainer/generate/sampler.h"
 
@@ -114,6 +116,26 @@ TEST(Sampler, TemperatureZeroIsGreedyWithinTheMask) {
   out = sample_next(logits, mask, greedy, gens);
   EXPECT_EQ(out[0].item<int64_t>(), 2);
   EXPECT_EQ(out[1].item<int64_t>(), 2);
+}
+
+// Per-row temperatures (captions greedy beside sampled code answers): a row at 0 is its
+// argmax whatever its generator, a row at 1 draws from its own generator as alone.
+TEST(Sampler, PerRowTemperatures) {
+  auto logits = torch::tensor({{0.1f, 4.0f, 3.9f, -1.0f}, {0.0f, 0.1f, 0.0f, 0.1f}});
+  SamplingOptions opt{1.0, 0, 1.0};
+  std::set<int64_t> first, second;
+  for (uint64_t seed = 0; seed < 40; ++seed) {
+    auto gens = generators({seed, seed + 100});
+    auto out = sample_next(logits, {}, opt, gens, {0.0, 1.0});
+    first.insert(out[0].item<int64_t>());
+    second.insert(out[1].item<int64_t>());
+    auto alone = generators({seed + 100});
+    EXPECT_EQ(out[1].item<int64_t>(), sample_next(logits.narrow(0, 1, 1), {}, opt, alone)[0].item<int64_t>());
+  }
+  EXPECT_EQ(first, std::set<int64_t>{1});
+  EXPECT_EQ(second.size(), 4u);
+  auto gens = generators({1, 2});
+  EXPECT_THROW(sample_next(logits, {}, opt, gens, {0.0}), Error);
 }
 
 TEST(Sampler, MaskedTokensAreNeverDrawnAndFrequenciesFollowTheFilter) {

@@ -142,6 +142,7 @@ std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec
     for (int64_t c = 0; c < n; ++c) {
       gen.grammar_start_of.push_back(CodeGrammar::start(job.layouts.of(p.task)));
       gen.max_new_tokens_of.push_back(task_answers_text(p.task) ? job.opts.max_caption_tokens : job.opts.max_new_tokens);
+      gen.temperature_of.push_back(task_answers_text(p.task) ? job.opts.caption_temperature : job.opts.temperature);
       ids.push_back(row);
       seeds.push_back(c == 0 ? seed_for(job.seed, {p.seed_key}) : seed_for(job.seed, {p.seed_key, uint64_t(c)}));
     }

@@ -21,6 +21,9 @@ struct GenerateOptions {
   int64_t max_new_tokens = 200;
   int64_t max_codes = 49;            // longest answer accepted (196 frames / 4)
   int64_t max_caption_tokens = 64;   // m2t: a caption ends at EOS or after this many tokens
+  // m2t: the sampling temperature of captions; 0 = greedy, the most likely caption
+  // (docs/method.md#captions).
+  double caption_temperature = 0.0;
   bool constrained = true;           // only tokens that keep the answer a valid code list
   // Key prompts: sample this many answers and keep the one whose motion holds its keys
   // best by the VQ-VAE's round trip (docs/method.md#key-candidates); 1 = the plain answer.

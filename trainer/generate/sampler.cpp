@@ -27,16 +27,21 @@ torch::Tensor filtered_probabilities(const torch::Tensor& logits_row, const Samp
 }
 
 torch::Tensor sample_next(const torch::Tensor& logits, const torch::Tensor& allowed,
-                          const SamplingOptions& opt, std::vector<at::Generator>& generators) {
+                          const SamplingOptions& opt, std::vector<at::Generator>& generators,
+                          const std::vector<double>& temperatures) {
   const int64_t b = logits.size(0);
   if (int64_t(generators.size()) != b) throw internal_error("sample_next: one generator per row");
+  if (!temperatures.empty() && int64_t(temperatures.size()) != b)
+    throw internal_error("sample_next: one temperature per row");
   auto x = logits.to(torch::kCPU, torch::kFloat32);
   if (allowed.defined())
     x = x.masked_fill(allowed.to(torch::kCPU).logical_not(), -std::numeric_limits<float>::infinity());
   std::vector<int64_t> out(static_cast<size_t>(b));
   for (int64_t i = 0; i < b; ++i) {
-    if (opt.temperature <= 0) { out[size_t(i)] = x[i].argmax().item<int64_t>(); continue; }
-    auto probs = filtered_probabilities(x[i], opt);
+    SamplingOptions row = opt;
+    if (!temperatures.empty()) row.temperature = temperatures[size_t(i)];
+    if (row.temperature <= 0) { out[size_t(i)] = x[i].argmax().item<int64_t>(); continue; }
+    auto probs = filtered_probabilities(x[i], row);
     out[size_t(i)] = torch::multinomial(probs, 1, false, generators[size_t(i)]).item<int64_t>();
   }
   return torch::tensor(out, torch::kLong);

@@ -16,8 +16,10 @@ struct SamplingOptions {
 
 // logits (B, V) float32; `allowed` (B, V) bool or undefined (all allowed). Rows of
 // `generators` draw independently, so a row's result does not depend on the batch.
+// `temperatures` (B values, or empty): row i's temperature instead of opt.temperature.
 torch::Tensor sample_next(const torch::Tensor& logits, const torch::Tensor& allowed,
-                          const SamplingOptions& opt, std::vector<at::Generator>& generators);
+                          const SamplingOptions& opt, std::vector<at::Generator>& generators,
+                          const std::vector<double>& temperatures = {});
 
 // The filtered distribution of one row (exposed for tests): probabilities (V).
 torch::Tensor filtered_probabilities(const torch::Tensor& logits_row, const SamplingOptions& opt);

@@ -178,6 +178,8 @@ std::vector<GeneratedTokens> generate_tokens(LlamaModel& model,
   if (seeds.size() != prompts.size()) throw internal_error("generate_tokens: one seed per prompt");
   if (!opt.max_new_tokens_of.empty() && opt.max_new_tokens_of.size() != prompts.size())
     throw internal_error("generate_tokens: max_new_tokens_of needs one limit per prompt");
+  if (!opt.temperature_of.empty() && opt.temperature_of.size() != prompts.size())
+    throw internal_error("generate_tokens: temperature_of needs one temperature per prompt");
   if (!opt.grammar_start_of.empty() && opt.grammar_start_of.size() != prompts.size())
     throw internal_error("generate_tokens: grammar_start_of needs one state per prompt");
   int64_t capacity = 0;
@@ -211,8 +213,13 @@ std::vector<GeneratedTokens> generate_tokens(LlamaModel& model,
     torch::Tensor logits = batch.logits();
     auto mask = grammar ? allowed_mask(*grammar, batch.states(), logits.size(1)) : torch::Tensor();
     std::vector<at::Generator> row_gens;
-    for (int64_t i = 0; i < b; ++i) row_gens.push_back(batch.prompt_of(i) >= 0 ? gens[size_t(batch.prompt_of(i))] : idle);
-    auto drawn = sample_next(logits, mask, opt.sampling, row_gens);
+    std::vector<double> row_temperatures;
+    for (int64_t i = 0; i < b; ++i) {
+      const int64_t p = batch.prompt_of(i);
+      row_gens.push_back(p >= 0 ? gens[size_t(p)] : idle);
+      if (!opt.temperature_of.empty()) row_temperatures.push_back(p >= 0 ? opt.temperature_of[size_t(p)] : 0.0);
+    }
+    auto drawn = sample_next(logits, mask, opt.sampling, row_gens, row_temperatures);
     std::vector<bool> fed(size_t(b), false);
     for (int64_t i = 0; i < b; ++i) {
       const int64_t p = batch.prompt_of(i);

@@ -26,6 +26,9 @@ struct TokenGenerationOptions {
   // Per prompt (as a server's per-request limit), overriding max_new_tokens where given;
   // empty = max_new_tokens for every prompt.
   std::vector<int64_t> max_new_tokens_of;
+  // Per prompt, the sampling temperature instead of sampling.temperature (0 = greedy);
+  // empty = sampling.temperature for every prompt.
+  std::vector<double> temperature_of;
   // Per prompt, the grammar's state at the answer's start (CodeGrammar::start of its
   // layout); empty = the plain code list for every prompt.
   std::vector<CodeGrammar::State> grammar_start_of;
