@@ -2,8 +2,8 @@
 // its own ecosystem's tools (h5py, numpy, Pillow, Chromium), the renders are valid images, a
 // second run skips every stage, and the report shows what the demo must: the trained
 // evaluator ranks real motions well, text is followed (R-Precision against real motions,
-// FID against random codes) and the initial and last poses are honoured; evaluate on 2
-// ranks reports what 1 rank does.
+// FID against random codes) and the initial and last poses are honoured, captions name
+// the motion's action family; evaluate on 2 ranks reports what 1 rank does.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -116,10 +116,25 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
     EXPECT_EQ(t.at("parse_failures").as_int(), 0) << task;
     EXPECT_EQ(t.at("parse_failures_text_only").as_int(), 0) << task;
     EXPECT_LT(cond, text) << task;
-    EXPECT_GE(reproduced, 0.9) << task;
+    // The paper's three conditions are reproduced; ours (predict: a prefix of 20-40% of
+    // the codes, in-betweening: the first and the last code) are measured by their Recon.
+    const bool paper = task == "init" || task == "last" || task == "key";
+    if (paper) EXPECT_GE(reproduced, 0.9) << task;
     EXPECT_GE(gap, task == "key" ? 0.45 : 0.5) << task;
   }
-  EXPECT_EQ(tasks, (std::set<std::string>{"init", "last", "key"}));
+  EXPECT_EQ(tasks, (std::set<std::string>{"init", "last", "key", "inbetween", "predict", "predict_notext",
+                                          "inbetween_notext"}));
+
+  // Captioning (m2t): the demo's captions name the action family of the motion they
+  // describe in at least 80% of the test motions (chance: about 10%), and score above
+  // nothing against the references.
+  const Json& captions = report.at("captioning");
+  const double family = captions.at("metrics").at("Family match").at("mean").as_double();
+  const double bleu4 = captions.at("metrics").at("BLEU-4").at("mean").as_double();
+  RecordProperty("captions", "family match " + std::to_string(family) + ", BLEU-4 " + std::to_string(bleu4));
+  EXPECT_GE(family, 0.8);
+  EXPECT_GT(bleu4, 0.0);
+  EXPECT_FALSE(captions.at("samples").as_array().empty());
 
   // Nothing changed: every stage is skipped.
   auto second = test::run_command(demo_command(work));
@@ -139,7 +154,7 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
   auto two = test::run_command(evaluate + " --set evaluate.output=evaluate_2ranks --set evaluate.ranks=2");
   ASSERT_EQ(two.exit_code, 0) << two.output;
   auto samples = test::run_python("import json\nr = json.load(open('" + work + "/evaluate_2ranks/report.json'))\n"
-                                  "assert len(r['samples']) == 3 * 64, len(r['samples'])\n");
+                                  "assert len(r['samples']) == 7 * 64, len(r['samples'])\n");
   EXPECT_EQ(samples.exit_code, 0) << samples.output;
   auto same = test::run_command(test::python_exe() + " " + test::source_dir() + "/bench/evaluate/compare_reports.py " + work +
                                 "/evaluate_1rank/report.json " + work + "/evaluate_2ranks/report.json");

@@ -16,8 +16,8 @@
 #include "dataprep/instruct/conditions.h"
 #include "dataprep/motion/normalization.h"
 #include "dataprep/motion/recovery.h"
-#include "trainer/distributed/run_agreed.h"
 #include "dataprep/synthetic/caption_family.h"
+#include "trainer/distributed/run_agreed.h"
 #include "trainer/evaluate/caption_metrics.h"
 #include "trainer/evaluate/condition_match.h"
 #include "trainer/evaluate/pose_consistency.h"
@@ -179,7 +179,6 @@ class Scorer {
     return m;
   }
 
-
   const torch::Tensor& ground_truth() const { return gt_; }
 
   // R-Precision and MM-Dist of generated captions against the motions they describe
@@ -229,11 +228,16 @@ EvaluateReport stopped_report() {
   return r;
 }
 
-// One repeat's captions (m2t answers, in item order) scored into `acc` (metric -> per
-// repeat; the reference captions' retrieval scores under "reference <metric>"), the first
+// Metric -> its value per repeat, for the generated and the reference captions.
+struct CaptionAccum {
+  std::map<std::string, std::vector<double>> generated, reference;
+};
+
+// One repeat's captions (m2t answers, in item order) scored into `acc`, the first
 // `samples` kept for the report.
 void score_caption_repeat(const EvaluationInputs& in, const std::vector<Answer>& said, const Scorer* scorer,
-                          int64_t samples, std::map<std::string, std::vector<double>>& acc, CaptionEvaluation& out) {
+                          int64_t samples, CaptionAccum& accum, CaptionEvaluation& out) {
+  std::map<std::string, std::vector<double>>& acc = accum.generated;
   std::vector<std::string> generated;
   std::vector<std::vector<std::string>> references;
   for (size_t i = 0; i < said.size(); ++i) {
@@ -256,7 +260,7 @@ void score_caption_repeat(const EvaluationInputs& in, const std::vector<Answer>&
   }
   if (scorer) {
     for (const auto& [k, v] : scorer->score_captions(generated)) acc[k].push_back(v);
-    for (const auto& [k, v] : scorer->score_reference_captions()) acc["reference " + k].push_back(v);
+    for (const auto& [k, v] : scorer->score_reference_captions()) accum.reference[k].push_back(v);
   }
   for (size_t i = 0; i < said.size() && int64_t(i) < samples; ++i) {
     CaptionEvaluation::Sample c{generated[i], in.items[i].captions, "", ""};
@@ -307,7 +311,7 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
                     o.repeats * int64_t(n * (stride + (caption_task ? 1 : 0))) +
                         (mm ? mm_items * o.mm_generations * int64_t(stride) : 0),
                     "answers");
-  std::map<std::string, std::vector<double>> caption_acc;  // metric -> per repeat
+  CaptionAccum caption_acc;
 
   // The floor: the VQ-VAE's own reconstruction of the ground-truth codes.
   std::vector<Motion> floor;
@@ -438,10 +442,8 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
     CaptionEvaluation& c = report.captions;
     c.measured = true;
     c.items = int64_t(n);
-    for (const auto& [name, v] : caption_acc) {
-      const bool reference = name.rfind("reference ", 0) == 0;
-      (reference ? c.reference : c.metrics)[reference ? name.substr(10) : name] = over_repeats(v);
-    }
+    for (const auto& [name, v] : caption_acc.generated) c.metrics[name] = over_repeats(v);
+    for (const auto& [name, v] : caption_acc.reference) c.reference[name] = over_repeats(v);
   }
   for (size_t k = 0; k < tasks.size(); ++k) {
     const TaskAccum& a = acc[k];
