@@ -377,7 +377,17 @@ TEST(EvaluateMeasurement, OurPoseTasksOfCopiedCodesReachTheFloor) {
     EXPECT_EQ(t.recon.mean, t.recon_vq.mean) << t.task;
     EXPECT_GT(t.recon_text.mean, t.recon_vq.mean) << t.task;
     EXPECT_NEAR(t.gap_closed.mean, 1.0, 1e-12) << t.task;
+    // The generated part of a prediction: copied codes are the floor there too.
+    EXPECT_EQ(t.has_continuation, t.task == "predict" || t.task == "predict_notext") << t.task;
+    if (t.has_continuation) {
+      EXPECT_EQ(t.recon_rest.mean, t.recon_rest_vq.mean) << t.task;
+      EXPECT_GT(t.recon_rest_text.mean, t.recon_rest_vq.mean) << t.task;
+    }
   }
+  const std::vector<ReportTable> tables = report_tables(r);
+  EXPECT_TRUE(std::any_of(tables.begin(), tables.end(), [](const ReportTable& t) {
+    return t.title == "Predicted continuations: the generated part" && t.rows.size() == 2;
+  }));
   EXPECT_GE(stub.prefix_lengths.size(), 2u);  // the prefix is drawn, not fixed
   // Ignoring the condition closes none of the gap for them too.
   StubAnswers ignoring(f.items, true);

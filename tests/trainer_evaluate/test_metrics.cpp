@@ -135,5 +135,29 @@ TEST(PoseConsistency, HandComputedCases) {
   EXPECT_THROW(initial_pose_error(tiny, g), Error);
 }
 
+// predict: the given prefix and the generated part, window by window, a generated motion
+// shorter than the truth holding its last window.
+TEST(PoseConsistency, PrefixAndContinuationByHand) {
+  const int dim = 4;
+  auto gt = ramp(16, dim, 0);                      // 4 windows
+  std::vector<float> gen(gt.begin(), gt.begin() + 8 * dim);  // its first 2 windows exactly
+  FeatureSeq g{gt.data(), 16, dim}, y{gen.data(), 8, dim};
+  EXPECT_NEAR(prefix_pose_error(y, g, 2).recon, 0.0, 1e-6);
+  // Windows 2 and 3 of the truth against generated window 1 (frames 4..7): frame f + 4k
+  // against frame f, each dim apart by 0.01 ((f + 4k)^2 - f^2).
+  double expect = 0;
+  for (int k : {1, 2})
+    for (int u = 0; u < 4; ++u) {
+      const double f = 4 + u, d = 0.01 * ((f + 4 * k) * (f + 4 * k) - f * f);
+      expect += 2 * d / 8;  // |.| over 4 equal dims = 2 d; mean over 2 windows x 4 frames
+    }
+  EXPECT_NEAR(continuation_pose_error(y, g, 2).recon, expect, 1e-4);
+  EXPECT_NEAR(continuation_pose_error(g, g, 2).recon, 0.0, 1e-6);
+  // The whole truth given: its last window alone.
+  EXPECT_NEAR(continuation_pose_error(y, g, 4).recon, continuation_pose_error(y, g, 3).recon, 1e-9);
+  EXPECT_THROW(prefix_pose_error(y, g, 5), Error);
+  EXPECT_THROW(continuation_pose_error(y, g, 0), Error);
+}
+
 }  // namespace
 }  // namespace mg

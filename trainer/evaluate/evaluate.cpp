@@ -57,6 +57,8 @@ std::vector<int64_t> codes_or_fallback(const Answer& a, int64_t max_codes) {
   return a.codes.empty() ? std::vector<int64_t>(size_t(max_codes), 1) : a.codes;
 }
 
+bool is_predict(TaskKind t) { return t == TaskKind::Predict || t == TaskKind::PredictNoText; }
+
 // Recon / Vel of a pose task's motion against the ground truth at the prompt's condition.
 PoseError task_error(const EvalPrompt& p, const FeatureSeq& gen, const FeatureSeq& gt) {
   switch (p.prompt.task) {
@@ -208,6 +210,7 @@ class Scorer {
 
 struct TaskAccum {
   std::vector<double> recon, vel, recon_text, vel_text, recon_vq, vel_vq, reproduced, gap_closed;
+  std::vector<double> rest, rest_text, rest_vq;  // predict: the generated part
   int64_t failures = 0, failures_text = 0;
 };
 
@@ -328,7 +331,8 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
     std::vector<Motion> motions;
     for (const Answer& a : answers) motions.push_back(decode(in, codes_or_fallback(a, in.max_codes)));
     std::vector<std::vector<double>> recon(tasks.size()), vel(tasks.size()), recon_t(tasks.size()),
-        vel_t(tasks.size()), recon_f(tasks.size()), vel_f(tasks.size()), hit(tasks.size());
+        vel_t(tasks.size()), recon_f(tasks.size()), vel_f(tasks.size()), hit(tasks.size()), rest(tasks.size()),
+        rest_t(tasks.size()), rest_f(tasks.size());
     for (size_t i = 0; i < n; ++i) {
       const FeatureSeq gt{items[i].features.data(), items[i].frames, dim};
       const FeatureSeq fl{floor[i].norm.data(), floor[i].frames, dim};
@@ -344,6 +348,12 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
         recon[k].push_back(c.recon), vel[k].push_back(c.vel);
         recon_t[k].push_back(t.recon), vel_t[k].push_back(t.vel);
         recon_f[k].push_back(f.recon), vel_f[k].push_back(f.vel);
+        if (is_predict(tasks[k])) {
+          const int64_t given = int64_t(p.prompt.condition.size());
+          rest[k].push_back(continuation_pose_error({g.norm.data(), g.frames, dim}, gt, given).recon);
+          rest_t[k].push_back(continuation_pose_error(text_seq, gt, given).recon);
+          rest_f[k].push_back(continuation_pose_error(fl, gt, given).recon);
+        }
         const bool ok = reproduces_condition(tasks[k], a.codes, p.prompt.condition, instruct.init_codes,
                                              instruct.last_codes);
         hit[k].push_back(ok ? 1.0 : 0.0);
@@ -372,6 +382,11 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
       t.recon_vq.push_back(mean_of(recon_f[k]));
       t.vel_vq.push_back(mean_of(vel_f[k]));
       t.reproduced.push_back(mean_of(hit[k]));
+      if (is_predict(tasks[k])) {
+        t.rest.push_back(mean_of(rest[k]));
+        t.rest_text.push_back(mean_of(rest_t[k]));
+        t.rest_vq.push_back(mean_of(rest_f[k]));
+      }
       const double gap = t.recon_text.back() - t.recon_vq.back();
       t.gap_closed.push_back(gap > 0 ? (t.recon_text.back() - t.recon.back()) / gap : 0.0);
     }
@@ -458,6 +473,10 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
     t.vel_vq = over_repeats(a.vel_vq);
     t.reproduced = over_repeats(a.reproduced);
     t.gap_closed = over_repeats(a.gap_closed);
+    t.has_continuation = is_predict(tasks[k]);
+    t.recon_rest = over_repeats(a.rest);
+    t.recon_rest_text = over_repeats(a.rest_text);
+    t.recon_rest_vq = over_repeats(a.rest_vq);
     t.parse_failures = a.failures;
     t.parse_failures_text = a.failures_text;
     report.tasks.push_back(t);

@@ -65,6 +65,10 @@ struct TaskConsistency {
   MetricValue recon_vq, vel_vq;      // the VQ-VAE's own reconstruction of the GT codes
   MetricValue reproduced;            // share of answers with the condition at its place
   MetricValue gap_closed;            // (Recon_text - Recon) / (Recon_text - Recon_vq)
+  // predict, predict_notext: Recon of the generated part (the windows after the given
+  // prefix) with the condition, text-only, and the floor; `recon` is the given part's.
+  bool has_continuation = false;
+  MetricValue recon_rest, recon_rest_text, recon_rest_vq;
   int64_t parse_failures = 0, parse_failures_text = 0;
 };
 

@@ -53,17 +53,34 @@ PoseError initial_pose_error(const FeatureSeq& gen, const FeatureSeq& gt) {
   return window(gen, 0, gt, 0);
 }
 
+namespace {
+
+// The mean over ground-truth windows [begin, end) of R(4j', 4j), j' = min(j, the
+// generated motion's last window).
+PoseError aligned_windows(const FeatureSeq& gen, const FeatureSeq& gt, int64_t begin, int64_t end) {
+  const int64_t last = gen.frames / 4 - 1;
+  PoseError total;
+  for (int64_t j = begin; j < end; ++j) {
+    const PoseError e = window(gen, 4 * std::min(j, last), gt, 4 * j);
+    total.recon += e.recon / double(end - begin);
+    total.vel += e.vel / double(end - begin);
+  }
+  return total;
+}
+
+}  // namespace
+
 PoseError prefix_pose_error(const FeatureSeq& gen, const FeatureSeq& gt, int64_t codes) {
   check(gen, gt);
   if (codes < 1 || 4 * codes > gt.frames) throw bad_input("prefix pose error: the prefix is outside the motion");
-  const int64_t last = gen.frames / 4 - 1;
-  PoseError total;
-  for (int64_t j = 0; j < codes; ++j) {
-    const PoseError e = window(gen, 4 * std::min(j, last), gt, 4 * j);
-    total.recon += e.recon / double(codes);
-    total.vel += e.vel / double(codes);
-  }
-  return total;
+  return aligned_windows(gen, gt, 0, codes);
+}
+
+PoseError continuation_pose_error(const FeatureSeq& gen, const FeatureSeq& gt, int64_t codes) {
+  check(gen, gt);
+  const int64_t windows = gt.frames / 4;
+  if (codes < 1 || codes > windows) throw bad_input("continuation pose error: the prefix is outside the motion");
+  return aligned_windows(gen, gt, std::min(codes, windows - 1), windows);
 }
 
 PoseError last_pose_error(const FeatureSeq& gen, const FeatureSeq& gt) {

@@ -7,7 +7,9 @@
 // Initial: R(0,0), V(0,0). Last: R(F^-4, F-4), V(...). Key: for each key code j,
 // g = 4j, s* = argmin over generated token windows m of R(4m, g); mean of R and V at s*.
 // Prefix (predict: the first n codes given): the mean over j < n of R(4j', 4j) with
-// j' = min(j, generated windows - 1), and V likewise.
+// j' = min(j, generated windows - 1), and V likewise. Continuation (predict's generated
+// part): the same over the ground truth's windows j >= n (its last window alone when
+// the prefix is all of it).
 #include <cstdint>
 #include <vector>
 
@@ -27,6 +29,7 @@ struct PoseError {
 PoseError initial_pose_error(const FeatureSeq& gen, const FeatureSeq& gt);
 PoseError last_pose_error(const FeatureSeq& gen, const FeatureSeq& gt);
 PoseError prefix_pose_error(const FeatureSeq& gen, const FeatureSeq& gt, int64_t codes);
+PoseError continuation_pose_error(const FeatureSeq& gen, const FeatureSeq& gt, int64_t codes);
 PoseError key_pose_error(const FeatureSeq& gen, const FeatureSeq& gt,
                          const std::vector<int64_t>& key_codes);
 // In-betweening (initial + last): the mean of the two.

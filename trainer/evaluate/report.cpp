@@ -175,10 +175,24 @@ std::vector<ReportTable> report_tables(const EvaluateReport& r) {
   }
   poses.note = "Recon / Vel: mean distance of the condition's frames to the generated ones in the normalized feature "
                "space (init: the first 4 frames, last: the last 4, key: each key code's frames against the nearest "
-               "generated code window). Gap closed = (Recon text-only - Recon + condition) / (Recon text-only - VQ "
-               "floor). Condition reproduced: init answers start with the given codes, last answers end with them, key "
-               "answers contain them in order.";
+               "generated code window, inbetween: init and last, predict: the given codes' frames). Gap closed = "
+               "(Recon text-only - Recon + condition) / (Recon text-only - VQ floor). Condition reproduced: init "
+               "and predict answers start with the given codes, last answers end with them, key answers contain them "
+               "in order, inbetween answers do both of init and last.";
   tables.push_back(poses);
+  ReportTable rest{"Predicted continuations: the generated part", "", {"task", "Recon text-only", "Recon + condition",
+                   "change", "VQ floor"}, {}};
+  for (const TaskConsistency& t : r.tasks) {
+    if (!t.has_continuation) continue;
+    char change[32];
+    std::snprintf(change, sizeof change, "%+.0f%%",
+                  t.recon_rest_text.mean > 0 ? 100.0 * (t.recon_rest.mean / t.recon_rest_text.mean - 1) : 0.0);
+    rest.rows.push_back({t.task, fmt(t.recon_rest_text, reps), fmt(t.recon_rest, reps), change, fmt(t.recon_rest_vq, reps)});
+  }
+  rest.note = "Recon of the frames after the given codes, window by window against the ground truth (a generated "
+              "motion shorter than it holds its last window): how near the continuation stays to the motion the "
+              "prefix came from.";
+  if (!rest.rows.empty()) tables.push_back(rest);
   if (!r.samples.empty()) {
     ReportTable samples{"Sample answers (first repeat)", "", {"task", "caption", "condition", "answer", "ground truth",
                         "reproduced"}, {}};
@@ -273,6 +287,13 @@ void write_report(const std::string& dir, const EvaluateReport& r, const ReportP
     o["vel_vq_floor"] = value_json(t.vel_vq);
     o["condition_reproduced"] = value_json(t.reproduced);
     o["gap_closed"] = value_json(t.gap_closed);
+    if (t.has_continuation) {
+      Json c = Json::object();
+      c["conditioned"] = value_json(t.recon_rest);
+      c["text_only"] = value_json(t.recon_rest_text);
+      c["vq_floor"] = value_json(t.recon_rest_vq);
+      o["recon_generated_part"] = c;
+    }
     o["parse_failures"] = t.parse_failures;
     o["parse_failures_text_only"] = t.parse_failures_text;
     tasks.push_back(o);
