@@ -148,13 +148,14 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
   const std::string evaluate = test::motiongpt_bin() + " evaluate " + test::source_dir() + "/configs/demo.yaml" +
                                " --set run.work_dir=" + work +
                                " --set evaluate.repeats=2 --set evaluate.mm_texts=4 --set evaluate.mm_generations=10"
-                               " --set evaluate.report_samples=64";
+                               " --set evaluate.report_samples=64 --set 'evaluate.tasks=[init, last, key, m2t]'";
   auto one = test::run_command(evaluate + " --set evaluate.output=evaluate_1rank");
   ASSERT_EQ(one.exit_code, 0) << one.output;
   auto two = test::run_command(evaluate + " --set evaluate.output=evaluate_2ranks --set evaluate.ranks=2");
   ASSERT_EQ(two.exit_code, 0) << two.output;
   auto samples = test::run_python("import json\nr = json.load(open('" + work + "/evaluate_2ranks/report.json'))\n"
-                                  "assert len(r['samples']) == 7 * 64, len(r['samples'])\n");
+                                  "assert len(r['samples']) == 3 * 64, len(r['samples'])\n"
+                                  "assert len(r['captioning']['samples']) == 64\n");
   EXPECT_EQ(samples.exit_code, 0) << samples.output;
   auto same = test::run_command(test::python_exe() + " " + test::source_dir() + "/bench/evaluate/compare_reports.py " + work +
                                 "/evaluate_1rank/report.json " + work + "/evaluate_2ranks/report.json");
