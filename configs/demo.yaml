@@ -87,7 +87,7 @@ lora:                        # every projection of the small base
 
 finetune:
   ranks: 2                   # pipeline run re-launches finetune under mpirun -np 2
-  steps: 6400               # nine tasks; key codes in >= 90% of answers on 3 seeds (docs/method.md#key-conditions-on-the-demo)
+  steps: 4800               # nine tasks; key codes in >= 90% of answers on 3 seeds (docs/method.md#key-conditions-on-the-demo)
   global_batch: 16
   micro_batch: 8
   warmup_steps: 60

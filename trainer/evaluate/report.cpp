@@ -31,10 +31,12 @@ struct PaperDrop {
 const PaperDrop kPaperDrops[] = {{"init", "-44%"}, {"last", "-65%"}, {"key", "-33%"}};
 
 std::string fmt(const MetricValue& v, int repeats, const char* spec = "%.3f") {
-  char a[32], b[32];
+  char a[32], b[32], zero[32];
   std::snprintf(a, sizeof a, spec, v.mean);
-  if (repeats <= 1 || v.interval == 0) return a;
   std::snprintf(b, sizeof b, spec, v.interval);
+  std::snprintf(zero, sizeof zero, spec, 0.0);
+  // Identical repeats (greedy captions) leave an interval of rounding noise: shown as none.
+  if (repeats <= 1 || std::string(b) == zero) return a;
   return std::string(a) + " ± " + b;
 }
 
