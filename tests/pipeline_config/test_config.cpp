@@ -67,6 +67,28 @@ TEST(Config, KeyCandidatesBounds) {
         << v;
 }
 
+// The general-purpose tasks' settings: defaults, bounds, and task names checked where
+// the tasks are listed.
+TEST(Config, CaptionAndPredictSettings) {
+  const Config d = parse_config("run:\n  seed: 3\n", "t");
+  EXPECT_EQ(d.instruct.tasks, (std::vector<std::string>{"t2m", "init", "last", "key"}));  // the paper's four
+  EXPECT_EQ(d.instruct.predict_min, 0.2);
+  EXPECT_EQ(d.instruct.predict_max, 0.4);
+  EXPECT_EQ(d.generate.max_caption_tokens, 64);
+  EXPECT_EQ(d.generate.caption_temperature, 0.0);
+  const Config c = parse_config("instruct:\n  tasks: [t2m, m2t, predict, predict_notext, inbetween_notext]\n"
+                                "  predict_min: 0.1\n  predict_max: 0.5\n", "t");
+  EXPECT_EQ(c.instruct.tasks.size(), 5u);
+  for (const std::string bad : {"instruct:\n  predict_min: 0\n", "instruct:\n  predict_max: 0.1\n",
+                                "instruct:\n  predict_max: 1.0\n"})
+    EXPECT_NE(error_of(bad).find("instruct.predict_m"), std::string::npos) << bad;
+  EXPECT_NE(error_of("instruct:\n  tasks: [t2m, captions]\n").find("instruct.tasks"), std::string::npos);
+  EXPECT_NE(error_of("instruct:\n  tasks: [t2m, m2t]\n  reversed_tasks: [m2t]\n").find("instruct.reversed_tasks"),
+            std::string::npos);
+  for (const std::string bad : {"generate:\n  max_caption_tokens: 0\n", "generate:\n  caption_temperature: -1\n"})
+    EXPECT_NE(error_of(bad).find("generate."), std::string::npos) << bad;
+}
+
 // vqvae.train.conv_algorithm: "auto" (the per-CPU kernel choice) is the default and a
 // value; anything but the three is refused, naming the key and the choices.
 TEST(Config, ConvAlgorithmTakesAuto) {
