@@ -37,8 +37,8 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
       "assert m.attrs['format'] == 'motiongpt.motions' and m['features'].shape[1] == 263\n"
       "assert m['offsets'].shape[0] == m['ids'].shape[0] + 1\n"
       "c = h5py.File(w + '/codes.h5', 'r')\nassert c['offsets'].shape[0] == c['ids'].shape[0] + 1\n"
-      "i = h5py.File(w + '/instructions.h5', 'r')\nassert set(i['train']['task'][:]) == {0, 1, 2, 3}\n"
-      "samples = sorted(glob.glob(w + '/generate/*/sample.json'))\nassert len(samples) == 4, samples\n"
+      "i = h5py.File(w + '/instructions.h5', 'r')\nassert set(i['train']['task'][:]) == set(range(9))\n"
+      "samples = sorted(glob.glob(w + '/generate/*/sample.json'))\nassert len(samples) == 9, samples\n"
       "for s in samples:\n"
       "    d = s[:-len('sample.json')]\n    info = json.load(open(s))\n"
       "    assert info['parsed'], info\n"
@@ -49,6 +49,8 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
       "    g = Image.open(d + 'motion.gif'); assert g.n_frames == len(j)\n"
       "    Image.open(d + 'strip.png').load()\n"
       "    assert open(d + 'motion.bvh').read().startswith('HIERARCHY')\n"
+      "    if info['task'] == 'm2t':\n"
+      "        assert info['caption'] and open(d + 'caption.txt').read() == info['caption'] + '\\n', info\n"
       "r = json.load(open(w + '/evaluate/report.json'))\n"
       "print(json.dumps(r['pose_consistency']))\n");
   ASSERT_EQ(check.exit_code, 0) << check.output;
@@ -120,7 +122,9 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
     // The paper's three conditions are reproduced; ours (predict: a prefix of 20-40% of
     // the codes, in-betweening: the first and the last code) are measured by their Recon.
     const bool paper = task == "init" || task == "last" || task == "key";
-    if (paper) EXPECT_GE(reproduced, 0.9) << task;
+    if (paper) {
+      EXPECT_GE(reproduced, 0.9) << task;
+    }
     EXPECT_GE(gap, task == "key" ? 0.4 : 0.5) << task;
   }
   EXPECT_EQ(tasks, (std::set<std::string>{"init", "last", "key", "inbetween", "predict", "predict_notext",
