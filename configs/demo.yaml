@@ -106,8 +106,9 @@ generate:
   render_size: 320
   temperature: 0.5           # the reference's 0.8 is LLaMA-13B's; sharper sampling follows the
                              # text better here (text-only R-Precision top-3 0.43 vs 0.34 at r16)
-  key_candidates: 8          # key prompts: keep the best of 8 answers by the VQ-VAE's round trip
-                             # (docs/method.md#key-candidates; gap closed 40% -> 54% on seed 1234)
+  key_candidates: 16         # key prompts: keep the best of 16 answers by the VQ-VAE's round trip
+                             # (docs/method.md#key-candidates; seed 1234 closes 51% of the gap, 47% with 8)
+  batch_size: 64             # rows decoded at once: the same answers as 16, evaluate 116 s instead of 132
 
 evaluate:
   ranks: 2                   # the ranks share the prompts; the report is the one of 1 rank

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "dataprep/h5/codes_file.h"
+#include "dataprep/h5/instructions_file.h"
 #include "dataprep/h5/motions_file.h"
 #include "pipeline/stages/generate_setup.h"
 #include "trainer/evaluate/evaluate.h"
@@ -48,7 +49,9 @@ GenerationCheck make_generation_check(const Config& c) {
       s.opts.mm_texts = 0;
       s.opts.report_samples = 0;
       // Captions have no condition to reproduce: the check measures the motion tasks.
-      s.opts.tasks.erase(std::remove(s.opts.tasks.begin(), s.opts.tasks.end(), "m2t"), s.opts.tasks.end());
+      s.opts.tasks.erase(std::remove_if(s.opts.tasks.begin(), s.opts.tasks.end(),
+                                        [](const std::string& t) { return task_answers_text(parse_task(t)); }),
+                         s.opts.tasks.end());
       s.instruct = c.instruct;
       const MotionsFile motions = read_motions_index(c.in_work_dir(c.data.output));
       s.items = select_eval_items(motions, MotionRowsReader(c.in_work_dir(c.data.output), motions),

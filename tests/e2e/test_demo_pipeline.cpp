@@ -101,9 +101,9 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
   // below text-only and the condition codes are in at least 90% of answers (time-order key
   // answers, which do not use the keys: 19%). The initial and the last pose close at least
   // half of the gap to the VQ floor (92-99% measured), as do our in-betweening and
-  // prediction tasks (63-82%). The key poses close 47% on this seed with the nine-task
-  // demo's 8 key candidates (54% when the demo trained the paper's four tasks alone; one
-  // answer per prompt: 40%): the bound of 40% leaves room for another CPU's rounding and
+  // prediction tasks (63-82%). The key poses close 51% on this seed with the nine-task
+  // demo's 16 key candidates (47% with 8; one answer per prompt, four tasks: 40%): the
+  // bound of 40% leaves room for another CPU's arithmetic, which trains another model, and
   // still fails an answer that ignores its keys (README, "What this shows").
   std::set<std::string> tasks;
   for (const Json& t : report.at("pose_consistency").as_array()) {
@@ -149,11 +149,13 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
 
   // evaluate on 2 ranks (self-launched under mpirun) gives the report of 1 rank: the same
   // answers (every sample, reproduction rate and R-Precision exactly), the scores to float
-  // rounding (the ranks' decoders and evaluators run on fewer threads).
+  // rounding (the ranks' decoders and evaluators run on fewer threads). 4 key candidates
+  // instead of the demo's 16 keep the choice among candidates in it, for less time.
   const std::string evaluate = test::motiongpt_bin() + " evaluate " + test::source_dir() + "/configs/demo.yaml" +
                                " --set run.work_dir=" + work +
                                " --set evaluate.repeats=2 --set evaluate.mm_texts=4 --set evaluate.mm_generations=10"
-                               " --set evaluate.report_samples=64 --set 'evaluate.tasks=[init, last, key, m2t]'";
+                               " --set evaluate.report_samples=64 --set 'evaluate.tasks=[init, last, key, m2t]'"
+                               " --set generate.key_candidates=4";
   auto one = test::run_command(evaluate + " --set evaluate.output=evaluate_1rank");
   ASSERT_EQ(one.exit_code, 0) << one.output;
   auto two = test::run_command(evaluate + " --set evaluate.output=evaluate_2ranks --set evaluate.ranks=2");

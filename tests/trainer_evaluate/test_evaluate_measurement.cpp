@@ -464,6 +464,31 @@ TEST(EvaluateCaptions, TheReferenceCaptionScoresAsTheReferences) {
   EXPECT_NE(read_file(f.dir / "captions/report.md").find("Motion-to-text captioning (m2t)"), std::string::npos);
 }
 
+// Greedy captions (generate.caption_temperature 0) are the same in every repeat: asked
+// once, and scored in every repeat's pools to the report of asking them each time.
+TEST(EvaluateCaptions, GreedyCaptionsAreAskedOnceAndScoredInEveryRepeat) {
+  ResumeFixture f;
+  f.opts.tasks = {"init", "m2t"};
+  class FirstCaption : public CaptionStub {
+   public:
+    using CaptionStub::CaptionStub;
+    std::vector<Answer> answer(const std::vector<EvalPrompt>& prompts) override {
+      std::vector<EvalPrompt> first = prompts;
+      for (EvalPrompt& p : first) p.caption = 0;  // what a deterministic model says, whatever the repeat
+      return CaptionStub::answer(first);
+    }
+  };
+  FirstCaption each(f.items, 1), once(f.items, 1);
+  const std::string expected = f.report_json(evaluate_answers(f.in, each, f.opts, f.instruct), "each");
+  EXPECT_EQ(each.captions, 3 * 40);
+  f.in.greedy_captions = true;
+  EXPECT_EQ(f.report_json(evaluate_answers(f.in, once, f.opts, f.instruct), "once"), expected);
+  EXPECT_EQ(once.captions, 40);
+  EXPECT_EQ(once.answered, 3 * 40 * 2 + 4 * 3 * 2);  // the repeats' t2m and init, MultiModality
+  EXPECT_NE(read_file(f.dir / "once/report.md").find("captioned once (decoded greedily"), std::string::npos);
+  EXPECT_NE(read_file(f.dir / "each/report.md").find("captioned once per repeat"), std::string::npos);
+}
+
 TEST(EvaluateCaptions, FamilyMatchCountsTheCaptionsNamingTheMotionsFamily) {
   Fixture f(12);
   const std::vector<std::string> kinds = {"a person walks forward slowly.", "someone jumps in place twice.",

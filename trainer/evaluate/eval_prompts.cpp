@@ -19,18 +19,11 @@ EvalPrompt make_prompt(const std::vector<EvalItem>& items, size_t i, TaskKind ta
   p.prompt.name = "r" + std::to_string(rep) + "_g" + std::to_string(generation) + "_" + task_name(task) + "_" +
                   std::to_string(i);
   p.prompt.seed_key = eval_seed_key(rep, i, task, generation);
-  if (task == TaskKind::M2T) {
-    p.prompt.condition = it.codes;
-  } else if (task != TaskKind::T2M) {
+  if (task != TaskKind::T2M) {
     SplitMix64 rng(seed, {kConditionStream, uint64_t(rep), uint64_t(i), uint64_t(task)});
-    const std::vector<int16_t> c16(it.codes.begin(), it.codes.end());
-    if (task == TaskKind::Key) {
-      for (size_t k : sample_key_positions(c16.size(), instruct.key_min, instruct.key_max, rng)) {
-        p.key_positions.push_back(int64_t(k));
-        p.prompt.condition.push_back(it.codes[k]);
-      }
-    } else {
-      for (int16_t c : choose_condition(task, c16.data(), c16.size(), instruct, rng)) p.prompt.condition.push_back(c);
+    for (size_t k : condition_positions(task, it.codes.size(), instruct, rng)) {
+      p.condition_positions.push_back(int64_t(k));
+      p.prompt.condition.push_back(it.codes[k]);
     }
   }
   return p;

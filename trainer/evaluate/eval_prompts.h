@@ -17,7 +17,7 @@ struct EvalPrompt {
   PromptSpec prompt;
   size_t item = 0;                      // index into the items
   size_t caption = 0;                   // index into the item's captions
-  std::vector<int64_t> key_positions;   // key: the code positions of the condition
+  std::vector<int64_t> condition_positions;  // where the condition's codes sit in the item's codes
 };
 
 // The caption an item is described by in repeat `rep`.

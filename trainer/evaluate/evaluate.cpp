@@ -13,7 +13,6 @@
 #include "core/random.h"
 #include "dataprep/h5/codes_file.h"
 #include "dataprep/h5/motions_file.h"
-#include "dataprep/instruct/conditions.h"
 #include "dataprep/motion/normalization.h"
 #include "dataprep/motion/recovery.h"
 #include "dataprep/synthetic/caption_family.h"
@@ -64,7 +63,7 @@ PoseError task_error(const EvalPrompt& p, const FeatureSeq& gen, const FeatureSe
   switch (p.prompt.task) {
     case TaskKind::Init: return initial_pose_error(gen, gt);
     case TaskKind::Last: return last_pose_error(gen, gt);
-    case TaskKind::Key: return key_pose_error(gen, gt, p.key_positions);
+    case TaskKind::Key: return key_pose_error(gen, gt, p.condition_positions);
     case TaskKind::Inbetween:
     case TaskKind::InbetweenNoText: return inbetween_pose_error(gen, gt);
     case TaskKind::Predict:
@@ -85,20 +84,6 @@ ReportFigure report_figure(const std::string& label, const std::vector<float>& r
   f.contacts = contact_bits(raw.data(), frames, dim);
   f.condition_frames = std::move(condition_frames);
   return f;
-}
-
-// The ground-truth frames a prompt's condition was taken from: the key positions it
-// drew, or the fixed windows of the other tasks (which draw nothing).
-std::vector<int64_t> truth_condition_frames(const EvalPrompt& p, size_t codes, int d, const InstructOptions& instruct) {
-  if (p.prompt.task == TaskKind::Key) return frames_of_windows(p.key_positions, d);
-  // The predict tasks drew their prefix: it is the condition's length.
-  if (condition_shape(p.prompt.task) == TaskKind::Init && p.prompt.task != TaskKind::Init) {
-    std::vector<int64_t> windows;
-    for (size_t w = 0; w < p.prompt.condition.size(); ++w) windows.push_back(int64_t(w));
-    return frames_of_windows(windows, d);
-  }
-  SplitMix64 unused(0);
-  return frames_of_windows(condition_positions(p.prompt.task, codes, instruct, unused), d);
 }
 
 std::string row_name(TaskKind t) {
@@ -246,7 +231,6 @@ void score_caption_repeat(const EvaluationInputs& in, const std::vector<Answer>&
   for (size_t i = 0; i < said.size(); ++i) {
     generated.push_back(said[i].text);
     references.push_back(in.items[i].captions);
-    out.parse_failures += !said[i].parsed;
   }
   const CaptionScores s = score_captions(generated, references);
   acc["BLEU-1"].push_back(s.bleu1);
@@ -310,11 +294,13 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
         .field("evaluate.mm_generations")
         .hint("set evaluate.mm_generations >= evaluate.mm_pairs, or evaluate.mm_texts: 0");
   const int64_t mm_items = std::min<int64_t>(o.mm_texts, int64_t(n));
+  const int64_t caption_rounds = caption_task ? (in.greedy_captions ? 1 : o.repeats) : 0;
   Progress progress("evaluate",
-                    o.repeats * int64_t(n * (stride + (caption_task ? 1 : 0))) +
+                    (o.repeats * int64_t(stride) + caption_rounds) * int64_t(n) +
                         (mm ? mm_items * o.mm_generations * int64_t(stride) : 0),
                     "answers");
   CaptionAccum caption_acc;
+  std::optional<std::vector<Answer>> greedy_said;  // repeat 0's captions when in.greedy_captions
 
   // The floor: the VQ-VAE's own reconstruction of the ground-truth codes.
   std::vector<Motion> floor;
@@ -364,7 +350,7 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
           const int64_t codes = int64_t(items[i].codes.size());
           const int d = codes > 0 ? int(items[i].frames / codes) : 4;
           s.figures.push_back(report_figure("ground truth", items[i].raw, items[i].frames, dim,
-                                            truth_condition_frames(p, size_t(codes), d, instruct)));
+                                            frames_of_windows(p.condition_positions, d)));
           const std::vector<int64_t> shown = codes_or_fallback(a, in.max_codes);
           s.figures.push_back(report_figure("with the condition", g.raw, g.frames, dim,
                                             condition_frames(tasks[k], shown, p.prompt.condition, d)));
@@ -396,10 +382,14 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
       scorer->begin_repeat(captions, seed_for(in.seed, {kOrderStream, uint64_t(rep)}));
     }
     if (caption_task) {
-      const std::vector<EvalPrompt> asked = caption_prompts(items, rep, in.seed, instruct);
-      const std::optional<std::vector<Answer>> said =
-          answers_of(repeat_part(rep) + "-m2t", source, asked, progress, resume);
-      if (!said) return stopped_report();
+      std::optional<std::vector<Answer>> said = greedy_said;
+      if (!said) {
+        said = answers_of(repeat_part(rep) + "-m2t", source, caption_prompts(items, rep, in.seed, instruct), progress,
+                          resume);
+        if (!said) return stopped_report();
+        for (const Answer& a : *said) report.captions.parse_failures += !a.parsed;
+        if (in.greedy_captions) greedy_said = said;
+      }
       score_caption_repeat(in, *said, scorer.get(), rep == 0 ? o.report_samples : 0, caption_acc, report.captions);
     }
     if (!scorer) continue;
@@ -456,6 +446,7 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
   if (caption_task) {
     CaptionEvaluation& c = report.captions;
     c.measured = true;
+    c.asked_once = in.greedy_captions;
     c.items = int64_t(n);
     for (const auto& [name, v] : caption_acc.generated) c.metrics[name] = over_repeats(v);
     for (const auto& [name, v] : caption_acc.reference) c.reference[name] = over_repeats(v);
@@ -504,6 +495,7 @@ EvaluateReport run_evaluate(const EvaluateJob& job, Communicator& comm) {
   in.max_codes = job.generate.opts.max_codes;
   in.seed = job.generate.seed;
   in.caption_families = job.caption_families;
+  in.greedy_captions = job.generate.opts.caption_temperature == 0;
   GeneratorAnswers generated(*generator);
   ShardedAnswers answers(generated, comm);
   if (comm.is_root())

@@ -76,6 +76,7 @@ struct TaskConsistency {
 // their references.
 struct CaptionEvaluation {
   bool measured = false;             // m2t was in evaluate.tasks
+  bool asked_once = false;           // greedy captions: repeat 0's scored in every repeat
   int64_t items = 0, parse_failures = 0;
   // "BLEU-1", "BLEU-4", "ROUGE-L", "CIDEr"; with an evaluator "R-Precision top-1/2/3" and
   // "MM-Dist" of the captions against their motions; on synthetic data "Family match".
@@ -126,6 +127,10 @@ struct EvaluationInputs {
   // The captions are synthetic (data.source: synthetic): each names the motion's family,
   // and m2t reports how often a generated caption names its motion's (caption_family.h).
   bool caption_families = false;
+  // Captions are decoded greedily (generate.caption_temperature 0): every repeat would ask
+  // the same m2t prompts and get the same captions, so repeat 0's are answered once and
+  // scored in every repeat's pools.
+  bool greedy_captions = false;
 };
 
 // Preemption (docs/method.md#preemptible-evaluation). `store` keeps and gives back the

@@ -85,7 +85,10 @@ std::vector<ReportTable> caption_tables(const CaptionEvaluation& c, int reps, in
     if (families) cells.push_back(cell(m, "Family match", true));
     scores.rows.push_back(cells);
   }
-  scores.note = "Each test motion's codes captioned once per repeat (" + std::to_string(c.parse_failures) +
+  scores.note = std::string(c.asked_once ? "Each test motion's codes captioned once (decoded greedily: the same caption "
+                                           "in every repeat), the captions scored in every repeat ("
+                                         : "Each test motion's codes captioned once per repeat (") +
+                std::to_string(c.parse_failures) +
                 " caption(s) without EOS or empty). BLEU (corpus, as nltk), ROUGE-L and CIDEr-D (as pycocoevalcap) "
                 "against all the motion's reference captions; R-Precision (pools of " + std::to_string(pool) +
                 ") and MM-Dist of the captions against their motions with the evaluator, the reference captions' "
