@@ -42,7 +42,7 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
       "for s in samples:\n"
       "    d = s[:-len('sample.json')]\n    info = json.load(open(s))\n"
       "    assert info['parsed'], info\n"
-      "    assert info['candidates'] == (8 if info['task'] == 'key' else 1), info\n"
+      "    assert info['candidates'] == (16 if info['task'] == 'key' else 1), info  # generate.key_candidates\n"
       "    assert 0 <= info['candidate'] < info['candidates'], info\n"
       "    j = np.load(d + 'joints.npy'); f = np.load(d + 'features.npy'); k = np.load(d + 'codes.npy')\n"
       "    assert j.shape == (4 * len(k), 22, 3) and f.shape == (4 * len(k), 263), (j.shape, f.shape)\n"
