@@ -34,7 +34,7 @@ target_link_libraries(motiongpt_cli PRIVATE mg_pipeline mg_trainer_runtime mg_wa
 set_target_properties(motiongpt_cli PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_executable(motiongpt ${CMAKE_CURRENT_SOURCE_DIR}/cli/launcher.cpp)
-target_link_libraries(motiongpt PRIVATE mg_omp_defaults mg_warnings ${CMAKE_DL_LIBS})
+target_link_libraries(motiongpt PRIVATE mg_launch_defaults mg_warnings ${CMAKE_DL_LIBS})
 set_target_properties(motiongpt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(motiongpt motiongpt_cli)
 

@@ -1,7 +1,8 @@
-// `motiongpt`: a launcher without libtorch. It settles the process environment that
-// libgomp reads when it is loaded (trainer/runtime/omp_defaults/omp_defaults.h says why),
-// then loads the program proper, libmotiongpt_cli.so (core/install_layout.h says where
-// it is), and runs it.
+// `motiongpt`: a launcher without libtorch. It settles what must be settled before
+// libtorch is loaded — the environment libgomp reads when it is loaded and the handling of
+// subnormal floats that the threads created later inherit (trainer/runtime/launch_defaults/
+// says why) — then loads the program proper, libmotiongpt_cli.so (core/install_layout.h
+// says where it is), and runs it.
 #include <dlfcn.h>
 #include <limits.h>
 #include <unistd.h>
@@ -10,10 +11,12 @@
 #include <string>
 
 #include "core/install_layout.h"
-#include "trainer/runtime/omp_defaults/omp_defaults.h"
+#include "trainer/runtime/launch_defaults/flush_denormals.h"
+#include "trainer/runtime/launch_defaults/omp_defaults.h"
 
 int main(int argc, char** argv) {
   mg::set_omp_defaults();
+  mg::flush_denormals();
   char self[PATH_MAX];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
   if (n <= 0) {

@@ -21,6 +21,8 @@ void bind(Binder& b, BaseLmOptions& o) {
   b.field("pretrain_copy_share", o.pretrain_copy_share).min(0.0).max(1.0);
   b.field("motions", o.motions);
   b.field("codes", o.codes);
+  b.field("ranks", o.ranks).min(1);
+  b.field("mpirun", o.mpirun);
 }
 
 }  // namespace mg::config

@@ -1,6 +1,12 @@
+#include "core/error.h"
+#include "core/log.h"
 #include "dataprep/instruct/answer_layout.h"
+#include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/base_lm/base_lm.h"
+#include "trainer/distributed/communicator.h"
+#include "trainer/distributed/run_agreed.h"
+#include "trainer/runtime/compute_threads.h"
 
 namespace mg {
 namespace {
@@ -24,9 +30,11 @@ Stage make_base_lm_stage() {
       "language model on the train split's captions and code lists (never a caption with\n"
       "its codes, never the instruction template). No weights ship with the project and\n"
       "nothing is downloaded; with a real LLaMA, leave base_lm.create off and point\n"
-      "model.dir at it.";
+      "model.dir at it. With base_lm.ranks > 1 the pretraining is data-parallel under\n"
+      "mpirun, like finetune.";
   s.in_pipeline = true;
   s.sections = {"base_lm", "model", "instruct.key_answer"};  // the last decides the runs documents
+  s.excluded_keys = {"base_lm.mpirun"};  // base_lm.ranks stays: it decides the sums' rounding
   s.inputs = [](const Config& c) {
     if (!c.base_lm.create) return std::vector<std::string>{};
     const BaseLmInputs in = inputs_of(c);
@@ -38,15 +46,28 @@ Stage make_base_lm_stage() {
                             : std::vector<std::string>{};
   };
   s.run = [](const Config& c, const StageArgs&) {
+    const std::string dir = c.in_work_dir(c.model.dir);
     if (!c.base_lm.create) {
-      spdlog::info("base-lm: base_lm.create is off; using the model in {}", c.in_work_dir(c.model.dir));
-      return 0;
+      spdlog::info("base-lm: base_lm.create is off; using the model in {}", dir);
+      return kExitOk;
     }
+    // Pretraining is data-parallel like finetune: with ranks > 1 the stage re-executes
+    // itself under mpirun (the resolved config is written into the model's folder).
+    if (!launched_by_mpi() && c.base_lm.ranks > 1 && c.base_lm.pretrain_steps > 0)
+      return launch_under_mpirun(c, "base-lm", c.base_lm.ranks, c.base_lm.mpirun, "base_lm.mpirun", dir, {});
+    std::unique_ptr<Communicator> comm = make_communicator();
+    init_logging(comm->size() > 1 ? comm->rank() : -1, c.run.log_level);
+    set_compute_threads(threads_per_process(c.run.threads, comm->local_size()));
     const uint64_t seed = uint64_t(c.base_lm.seed > 0 ? c.base_lm.seed : c.run.seed);
-    BaseLmReport r = create_base_lm(c.in_work_dir(c.model.dir), inputs_of(c), c.base_lm, seed);
-    spdlog::info("base-lm: random LLaMA with {} parameters, vocab {} in {}", r.parameters, r.vocab_size,
-                 c.in_work_dir(c.model.dir));
-    return 0;
+    try {
+      const BaseLmReport r = create_base_lm(dir, inputs_of(c), c.base_lm, seed, *comm);
+      if (comm->is_root())
+        spdlog::info("base-lm: LLaMA with {} parameters, vocab {} in {}", r.parameters, r.vocab_size, dir);
+    } catch (const std::exception& e) {
+      end_job_on_error(*comm, e);  // an error may be one rank's alone
+      throw;
+    }
+    return kExitOk;
   };
   return s;
 }

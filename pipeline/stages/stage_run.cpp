@@ -4,6 +4,7 @@
 #include "core/log.h"
 #include "pipeline/stages/stage.h"
 #include "trainer/runtime/compute_threads.h"
+#include "trainer/runtime/launch_defaults/flush_denormals.h"
 
 namespace mg {
 
@@ -14,7 +15,8 @@ int run_stage_logged(const Stage& stage, const Config& config, const StageArgs& 
   if (!stage.needs_config || !stage.log_file) return stage.run(config, args);
   const std::string previous = log_file();
   set_log_file(config.in_work_dir("logs/" + stage.name + ".log"));
-  spdlog::info("{}: {}, pid {}", stage.name, build_version(), ::getpid());
+  spdlog::info("{}: {}, pid {}{}", stage.name, build_version(), ::getpid(),
+               denormals_flushed() ? ", subnormal floats flushed to zero" : "");
   const int rc = stage.run(config, args);
   // Not restored when the stage throws: the error that ends the process is then logged
   // to the stage's own file.

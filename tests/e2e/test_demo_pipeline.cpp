@@ -5,6 +5,7 @@
 // FID against random codes) and the initial and last poses are honoured, captions name
 // the motion's action family; evaluate on 2 ranks reports what 1 rank does.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <filesystem>
@@ -29,6 +30,8 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
   const std::string work = dir / "demo";
   auto first = test::run_command(demo_command(work));
   ASSERT_EQ(first.exit_code, 0) << first.output;
+  const int key_candidates =
+      YAML::LoadFile(test::source_dir() + "/configs/demo.yaml")["generate"]["key_candidates"].as<int>();
 
   // Every stage's output opens with the tools of its format.
   auto check = test::run_python(
@@ -42,7 +45,7 @@ TEST(DemoPipeline, RunsEndToEndAndSkipsWhenUpToDate) {
       "for s in samples:\n"
       "    d = s[:-len('sample.json')]\n    info = json.load(open(s))\n"
       "    assert info['parsed'], info\n"
-      "    assert info['candidates'] == (16 if info['task'] == 'key' else 1), info  # generate.key_candidates\n"
+      "    assert info['candidates'] == (" + std::to_string(key_candidates) + " if info['task'] == 'key' else 1), info\n"
       "    assert 0 <= info['candidate'] < info['candidates'], info\n"
       "    j = np.load(d + 'joints.npy'); f = np.load(d + 'features.npy'); k = np.load(d + 'codes.npy')\n"
       "    assert j.shape == (4 * len(k), 22, 3) and f.shape == (4 * len(k), 263), (j.shape, f.shape)\n"

@@ -13,9 +13,11 @@
 #include "core/strings.h"
 #include "dataprep/tokenizer/tokenizer.h"
 #include "tests/common/test_env.h"
+#include "tests/trainer_base_lm/tiny_corpus.h"
 #include "tests/trainer_llama/llama_test_util.h"
 #include "trainer/base_lm/pretrain.h"
 #include "trainer/base_lm/pretrain_corpus.h"
+#include "trainer/distributed/single_process_communicator.h"
 #include "trainer/finetune/micro_batch.h"
 #include "trainer/training/adamw.h"
 #include "trainer/llama/llama_model.h"
@@ -85,33 +87,6 @@ TEST_P(FullParameterGradients, MatchTheOracle) {
 
 INSTANTIATE_TEST_SUITE_P(Tied, FullParameterGradients, ::testing::Values(false, true));
 
-// A dataset of 6 motions (4 train) with captions and codes.
-void tiny_dataset(MotionsFile* m, CodesFile* c) {
-  m->ids = {"a", "b", "c", "d", "e", "f"};
-  m->feature_dim = 263;
-  m->offsets = {0, 1, 2, 3, 4, 5, 6};
-  m->features.assign(6 * 263, 0.f);
-  const char* caps[] = {"a person walks forward.", "someone jumps twice.", "a person waves.",
-                        "a person squats.", "held out one.", "held out two."};
-  for (int i = 0; i < 6; ++i) {
-    m->caption_text.push_back(caps[i]);
-    m->caption_tokens.push_back("");
-    m->caption_motion.push_back(i);
-    m->caption_start.push_back(0);
-    m->caption_end.push_back(0);
-  }
-  m->splits = {{"train", {0, 1, 2, 3}}, {"val", {4}}, {"test", {5}}};
-  c->ids = m->ids;
-  c->offsets = {0};
-  for (int i = 0; i < 6; ++i) {
-    for (int k = 0; k < 5; ++k) c->codes.push_back(int16_t(10 * i + k));
-    c->offsets.push_back(int64_t(c->codes.size()));
-    c->motion.push_back(i);
-    c->start.push_back(0);
-  }
-  c->splits = {{"train", {0, 1, 2, 3}}, {"val", {4}}, {"test", {5}}};
-}
-
 // The code lists of tiny_dataset's train sequences, as text.
 std::set<std::string> tiny_train_lists() {
   std::set<std::string> lists;
@@ -126,7 +101,7 @@ std::set<std::string> tiny_train_lists() {
 TEST(PretrainCorpus, OnlyTrainTextNeverTheTask) {
   MotionsFile m;
   CodesFile c;
-  tiny_dataset(&m, &c);
+  test::tiny_dataset(&m, &c);
   const PretrainCorpus corpus(m, c, "x", 7);
   std::set<std::string> kinds;
   for (int64_t i = 0; i < 300; ++i) {
@@ -149,7 +124,7 @@ TEST(PretrainCorpus, OnlyTrainTextNeverTheTask) {
 TEST(PretrainCorpus, CopyDocumentsRepeatRandomCodesInTheirShare) {
   MotionsFile m;
   CodesFile c;
-  tiny_dataset(&m, &c);
+  test::tiny_dataset(&m, &c);
   c.codebook_size = 512;
   const PretrainCorpus plain(m, c, "x", 7), all(m, c, "x", 7, 1.0), half(m, c, "x", 7, 0.5);
   const std::set<std::string> train_lists = tiny_train_lists();
@@ -185,7 +160,7 @@ TEST(PretrainCorpus, CopyDocumentsRepeatRandomCodesInTheirShare) {
 TEST(PretrainCorpus, RunDocumentsCutATrainListBySemicolons) {
   MotionsFile m;
   CodesFile c;
-  tiny_dataset(&m, &c);
+  test::tiny_dataset(&m, &c);
   const PretrainCorpus plain(m, c, "x", 7), runs(m, c, "x", 7, 0.0, true);
   const std::set<std::string> train_lists = tiny_train_lists();
   int run_docs = 0, empty_runs = 0;
@@ -232,24 +207,19 @@ TEST(PretrainBase, StartsFromLlamaTrainingInit) {
 
 TEST(PretrainBase, TheLossFalls) {
   MG_REQUIRE_FIXTURES();
-  MotionsFile m;
-  CodesFile c;
-  tiny_dataset(&m, &c);
-  const PretrainCorpus corpus(m, c, "x", 7);
-  const Tokenizer tok(test::fixture("llama/tokenizer.model"));
-  LlamaConfig cfg = test::tiny_config(/*gqa=*/true, false);
-  cfg.vocab_size = tok.vocab_size();
-  LlamaModel model(cfg, random_llama_weights(cfg, 3), torch::kFloat32, "test");
+  const test::TinyPretrain t;
+  const std::unique_ptr<LlamaModel> model = t.model();
   BaseLmOptions o;
   o.pretrain_steps = 40;
   o.pretrain_batch = 8;
   o.pretrain_micro_batch = 4;
   o.pretrain_warmup = 5;
   o.pretrain_lr = 3e-3;
-  const PretrainReport r = pretrain_base(model, corpus, tok, o);
+  SingleProcessCommunicator one;
+  const PretrainReport r = pretrain_base(*model, t.corpus, t.tokenizer, o, one);
   EXPECT_EQ(r.steps, 40);
   EXPECT_LT(r.last_loss, 0.7 * r.first_loss) << r.first_loss << " -> " << r.last_loss;
-  for (const auto& [name, p] : model.base_parameters()) EXPECT_FALSE(p.requires_grad()) << name;
+  for (const auto& [name, p] : model->base_parameters()) EXPECT_FALSE(p.requires_grad()) << name;
 }
 
 // copy_accuracy: a random base predicts none of the held-out copies; the same base trained
@@ -258,7 +228,7 @@ TEST(PretrainBase, CopyAccuracyIsNoneForARandomBaseAndAllForOneThatKnowsTheDocum
   MG_REQUIRE_FIXTURES();
   MotionsFile m;
   CodesFile c;
-  tiny_dataset(&m, &c);
+  test::tiny_dataset(&m, &c);
   c.codebook_size = 40;
   const PretrainCorpus corpus(m, c, "x", 7);
   const Tokenizer tok(test::fixture("llama/tokenizer.model"));
@@ -306,14 +276,15 @@ TEST(PretrainBase, AMappedBaseBecomesTrainableAndTheFileStaysIntact) {
   LoadedLlama loaded = load_llama(mo.dir, mo, nullptr);
   MotionsFile m;
   CodesFile c;
-  tiny_dataset(&m, &c);
+  test::tiny_dataset(&m, &c);
   BaseLmOptions o;
   o.pretrain_steps = 3;
   o.pretrain_batch = 4;
   o.pretrain_micro_batch = 4;
   o.pretrain_warmup = 1;
   const torch::Tensor embed_before = loaded.model->base_parameters().front().second.clone();
-  pretrain_base(*loaded.model, PretrainCorpus(m, c, "x", 7), tok, o);
+  SingleProcessCommunicator one;
+  pretrain_base(*loaded.model, PretrainCorpus(m, c, "x", 7), tok, o, one);
   EXPECT_FALSE(torch::equal(loaded.model->base_parameters().front().second, embed_before));
   EXPECT_EQ(read_file(tmp / "m/model.safetensors"), file_before);
 }

@@ -1,13 +1,20 @@
-// The process runtime: the caching CPU allocator under libtorch, and the OpenMP
-// wait-policy default of the executables (checked through libgomp's own report).
+// The process runtime: the caching CPU allocator under libtorch, and the launcher's
+// defaults: the OpenMP wait policy (checked through libgomp's own report) and flushed
+// subnormal floats.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <cstdlib>
 #include <thread>
 
+#if defined(__SSE__) || defined(__x86_64__)
+#include <xmmintrin.h>
+#endif
+
+#include "core/atomic_file.h"
 #include "tests/common/test_env.h"
 #include "trainer/runtime/cpu_caching_allocator.h"
+#include "trainer/runtime/launch_defaults/flush_denormals.h"
 
 namespace mg::test {
 namespace {
@@ -92,6 +99,62 @@ TEST(OmpDefaults, LauncherDefaultsToPassiveAndKeepsTheUsersChoice) {
   CommandResult u = run_command("env OMP_WAIT_POLICY=ACTIVE OMP_DISPLAY_ENV=VERBOSE " + bin + " --help");
   EXPECT_NE(u.output.find("OMP_WAIT_POLICY = 'ACTIVE'"), std::string::npos) << u.output;
   EXPECT_EQ(u.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << u.output;
+}
+
+#if defined(__SSE__) || defined(__x86_64__)
+// The calling thread's MXCSR as it was, restored when the test ends.
+class SavedFloatControl : public ::testing::Test {
+ protected:
+  void SetUp() override { saved_ = _mm_getcsr(); }
+  void TearDown() override {
+    _mm_setcsr(saved_);
+    unsetenv("MG_DENORMALS");
+  }
+  unsigned saved_ = 0;
+};
+
+// Arithmetic of a thread created after flush_denormals(), on plain floats and in a libtorch
+// kernel: a product below FLT_MIN is 0 (flush to zero) and a subnormal operand reads as 0.
+TEST_F(SavedFloatControl, FlushedInThreadsCreatedAfterwards) {
+  ASSERT_TRUE(flush_denormals());
+  float product = -1, operand = -1, tensor = -1;
+  bool flushed = false;
+  std::thread([&] {
+    flushed = denormals_flushed();
+    volatile float tiny = 1e-30f, scale = 1e-10f, subnormal = 1e-40f, one = 1.0f;
+    product = tiny * scale;
+    operand = subnormal * one;
+    tensor = (torch::full({4}, 1e-40f) * 1.0f).sum().item<float>();
+  }).join();
+  EXPECT_TRUE(flushed);
+  EXPECT_EQ(product, 0.0f);
+  EXPECT_EQ(operand, 0.0f);
+  EXPECT_EQ(tensor, 0.0f);
+}
+
+// MG_DENORMALS=keep leaves IEEE gradual underflow: the same product is the subnormal 1e-40.
+TEST_F(SavedFloatControl, KeptWhenTheUserAsks) {
+  _mm_setcsr(saved_ & ~0x8040u);
+  setenv("MG_DENORMALS", "keep", 1);
+  EXPECT_FALSE(flush_denormals());
+  EXPECT_FALSE(denormals_flushed());
+  volatile float tiny = 1e-30f, scale = 1e-10f;
+  const float product = tiny * scale;
+  EXPECT_GT(product, 0.0f);
+  EXPECT_LT(product, 1.2e-38f);
+}
+#endif
+
+// The launcher makes the setting before it loads the program; every stage's log says so.
+TEST(FlushDenormals, EveryStageOfTheLauncherLogsIt) {
+  TempDir dir;
+  const std::string bin = motiongpt_bin();
+  CommandResult flushed = run_command(bin + " prepare --set run.work_dir=" + (dir / "a"));
+  ASSERT_EQ(flushed.exit_code, 0) << flushed.output;
+  EXPECT_NE(read_file(dir / "a/logs/prepare.log").find("subnormal floats flushed to zero"), std::string::npos);
+  CommandResult kept = run_command("env MG_DENORMALS=keep " + bin + " prepare --set run.work_dir=" + (dir / "b"));
+  ASSERT_EQ(kept.exit_code, 0) << kept.output;
+  EXPECT_EQ(read_file(dir / "b/logs/prepare.log").find("subnormal floats"), std::string::npos);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 namespace mg {
 
+class Communicator;
+
 struct BaseLmReport {
   int64_t vocab_size = 0;
   int64_t parameters = 0;
@@ -24,7 +26,9 @@ struct BaseLmInputs {
 // made with it match the model's tokenizer hash) into `dir`. mg::Error (BadInput) if the
 // tokenizer is missing or not SentencePiece, the sizes are inconsistent (hidden not
 // divisible by heads, heads by kv_heads) or the pretraining inputs are bad.
+// Called by every rank of `comm` (pretrain_base shares the steps among them); rank 0
+// writes the folder and fills copy_accuracy.
 BaseLmReport create_base_lm(const std::string& dir, const BaseLmInputs& inputs, const BaseLmOptions& opts,
-                            uint64_t seed);
+                            uint64_t seed, Communicator& comm);
 
 }  // namespace mg

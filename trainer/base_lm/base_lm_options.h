@@ -32,6 +32,10 @@ struct BaseLmOptions {
   double pretrain_copy_share = 0;  // share of random-code copy documents (PretrainCorpus)
   std::string motions;          // captions: empty = data.output
   std::string codes;            // code lists: empty = tokenize.output
+  // Launch: like finetune, ranks > 1 re-executes under `<mpirun> -np ranks`; the ranks
+  // share each step's micro-batches (the same model to float rounding, faster).
+  int ranks = 1;
+  std::string mpirun = "mpirun";
 };
 
 }  // namespace mg

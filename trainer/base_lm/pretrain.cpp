@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <optional>
 
 #include "core/progress.h"
+#include "trainer/distributed/communicator.h"
 #include "trainer/finetune/micro_batch.h"
 #include "trainer/llama/llama_model.h"
 #include "trainer/training/adamw.h"
+#include "trainer/training/flat_gradients.h"
 #include "trainer/training/lr_schedule.h"
 
 namespace mg {
@@ -43,7 +46,7 @@ double copy_accuracy(LlamaModel& model, const PretrainCorpus& corpus, const Toke
 }
 
 PretrainReport pretrain_base(LlamaModel& model, const PretrainCorpus& corpus, const Tokenizer& tokenizer,
-                             const BaseLmOptions& o) {
+                             const BaseLmOptions& o, Communicator& comm) {
   model.set_base_trainable(true);
   model.train(true);
   AdamW adam(model.base_parameters(), {0.9, 0.95, 1e-8, 0.01});
@@ -53,9 +56,17 @@ PretrainReport pretrain_base(LlamaModel& model, const PretrainCorpus& corpus, co
   schedule.warmup_steps = o.pretrain_warmup;
   schedule.total_steps = o.pretrain_steps;
   schedule.decay = LrSchedule::Decay::Cosine;
+  // With several ranks, the step's gradients are summed as one flat buffer (its loss apart).
+  std::optional<FlatGradients> grads;
+  std::vector<float> sync;
+  if (comm.size() > 1) {
+    grads.emplace(adam.params());
+    sync.resize(grads->size());
+  }
   PretrainReport r;
   const auto t0 = std::chrono::steady_clock::now();
-  Progress progress("base-lm pretrain", o.pretrain_steps, "steps");
+  std::optional<Progress> progress;
+  if (comm.is_root()) progress.emplace("base-lm pretrain", o.pretrain_steps, "steps");
   for (int64_t step = 0; step < o.pretrain_steps; ++step) {
     InstructionSplit docs;
     docs.offsets = {0};
@@ -68,38 +79,49 @@ PretrainReport pretrain_base(LlamaModel& model, const PretrainCorpus& corpus, co
     int64_t loss_tokens = 0;
     for (int64_t i = 0; i < docs.examples(); ++i) loss_tokens += docs.length(i) - 1;
     // Micro-batches of documents of similar length pad little; the step's loss is the
-    // same sum over its tokens whatever the grouping.
+    // same sum over its tokens whatever the grouping. They are dealt to the ranks in snake
+    // order (0, 1, .., W-1, W-1, .., 0, ...), so that the longest do not all go to one.
     std::vector<int64_t> order(size_t(o.pretrain_batch));
     std::iota(order.begin(), order.end(), int64_t(0));
     std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return docs.length(a) < docs.length(b); });
     double loss_sum = 0;
-    for (int b = 0; b < o.pretrain_batch; b += o.pretrain_micro_batch) {
+    for (int b = 0, k = 0; b < o.pretrain_batch; b += o.pretrain_micro_batch, ++k) {
+      const int lap = k / comm.size(), seat = k % comm.size();
+      if ((lap % 2 == 0 ? seat : comm.size() - 1 - seat) != comm.rank()) continue;
       const std::vector<int64_t> idx(order.begin() + b, order.begin() + std::min(o.pretrain_batch, b + o.pretrain_micro_batch));
       const MicroBatch mb = make_micro_batch(docs, idx, o.pretrain_max_len, LossOn::All, model.device());
       torch::Tensor loss = summed_token_loss(model, mb);
       (loss / double(loss_tokens)).backward();
       loss_sum += loss.item<double>();
+      ++r.micro_batches;
+    }
+    if (grads) {
+      grads->gather(sync.data());
+      comm.allreduce_sum(sync.data(), sync.size());
+      grads->scatter(sync.data());
+      comm.allreduce_sum(&loss_sum, 1);
     }
     {
       torch::NoGradGuard no_grad;
-      std::vector<torch::Tensor> grads;
-      for (auto& [name, p] : adam.params()) grads.push_back(p.grad());
-      torch::nn::utils::clip_grad_norm_(grads, 1.0);
+      std::vector<torch::Tensor> g;
+      for (auto& [name, p] : adam.params()) g.push_back(p.grad());
+      torch::nn::utils::clip_grad_norm_(g, 1.0);
     }
     adam.step(schedule.at(step));
     adam.zero_grad();
     const double loss = loss_sum / double(loss_tokens);
     if (step == 0) r.first_loss = loss;
     r.last_loss = loss;
-    progress.advance(1);
-    progress.set_status(fmt::format("loss {:.4f}", loss));
+    if (!progress) continue;
+    progress->advance(1);
+    progress->set_status(fmt::format("loss {:.4f}", loss));
     // Copying forms abruptly (a phase change), so it is logged along the way; the
     // caller measures the finished base.
     if ((step + 1) % std::max<int64_t>(1, o.pretrain_steps / 10) == 0 && step + 1 < o.pretrain_steps)
       spdlog::info("base-lm pretrain: step {}, copies {:.1f}% of held-out random codes", step + 1,
                    100 * copy_accuracy(model, corpus, tokenizer, 16));
   }
-  progress.finish();
+  if (progress) progress->finish();
   model.set_base_trainable(false);
   model.train(false);
   r.steps = o.pretrain_steps;

@@ -300,7 +300,7 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
                         (mm ? mm_items * o.mm_generations * int64_t(stride) : 0),
                     "answers");
   CaptionAccum caption_acc;
-  std::optional<std::vector<Answer>> greedy_said;  // repeat 0's captions when in.greedy_captions
+  std::optional<std::vector<Answer>> said;  // the captions; repeat 0's are kept when in.greedy_captions
 
   // The floor: the VQ-VAE's own reconstruction of the ground-truth codes.
   std::vector<Motion> floor;
@@ -382,13 +382,11 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
       scorer->begin_repeat(captions, seed_for(in.seed, {kOrderStream, uint64_t(rep)}));
     }
     if (caption_task) {
-      std::optional<std::vector<Answer>> said = greedy_said;
-      if (!said) {
+      if (!said || !in.greedy_captions) {
         said = answers_of(repeat_part(rep) + "-m2t", source, caption_prompts(items, rep, in.seed, instruct), progress,
                           resume);
         if (!said) return stopped_report();
         for (const Answer& a : *said) report.captions.parse_failures += !a.parsed;
-        if (in.greedy_captions) greedy_said = said;
       }
       score_caption_repeat(in, *said, scorer.get(), rep == 0 ? o.report_samples : 0, caption_acc, report.captions);
     }

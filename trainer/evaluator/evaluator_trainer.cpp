@@ -499,11 +499,7 @@ EvaluatorTrainResult train_evaluator(const EvaluatorTrainJob& job, Communicator&
   try {
     return trainer->run();
   } catch (const std::exception& e) {
-    if (comm.size() > 1) {
-      const Error* err = dynamic_cast<const Error*>(&e);
-      spdlog::error("rank {}: {}{}", comm.rank(), err ? "" : "internal error: ", e.what());
-      comm.abort(err ? err->exit_code() : kExitInternal);
-    }
+    end_job_on_error(comm, e);
     throw;
   }
 }

@@ -385,13 +385,7 @@ FinetuneResult run_finetune(const FinetuneJob& job, Communicator& comm) {
     comm.barrier();
     return r;
   } catch (const std::exception& e) {
-    // Past setup, an error may have happened on this rank alone: with several ranks, end
-    // the whole job rather than leave the others waiting in a collective.
-    if (comm.size() > 1) {
-      const Error* err = dynamic_cast<const Error*>(&e);
-      spdlog::error("rank {}: {}{}", comm.rank(), err ? "" : "internal error: ", e.what());
-      comm.abort(err ? err->exit_code() : 1);
-    }
+    end_job_on_error(comm, e);  // past setup, an error may be this rank's alone
     throw;
   }
 }

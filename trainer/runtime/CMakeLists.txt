@@ -1,12 +1,12 @@
 # Process-wide runtime for the project's executables: the caching CPU allocator, the
-# OpenMP wait-policy default (omp_defaults/, a separate library the launcher can link
+# OpenMP wait-policy and subnormal-float defaults (launch_defaults/, a separate library the launcher can link
 # without libtorch) and the device picker every stage uses.
-mg_component(trainer_runtime DEPS mg_core mg_omp_defaults ${CMAKE_DL_LIBS})
+mg_component(trainer_runtime DEPS mg_core mg_launch_defaults ${CMAKE_DL_LIBS})
 mg_use_torch(mg_trainer_runtime)
-add_subdirectory(omp_defaults)
+add_subdirectory(launch_defaults)
 
 # Executables that link libtorch directly (benchmarks): main() calls start_runtime(argv)
 # first (start_runtime.h).
 function(mg_link_runtime target)
-  target_link_libraries(${target} PRIVATE mg_trainer_runtime mg_omp_defaults)
+  target_link_libraries(${target} PRIVATE mg_trainer_runtime mg_launch_defaults)
 endfunction()

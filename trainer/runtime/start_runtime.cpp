@@ -1,7 +1,7 @@
 #include "trainer/runtime/start_runtime.h"
 
 #include "trainer/runtime/cpu_caching_allocator.h"
-#include "trainer/runtime/omp_defaults/omp_defaults.h"
+#include "trainer/runtime/launch_defaults/omp_defaults.h"
 
 namespace mg {
 

@@ -1,4 +1,4 @@
-#include "trainer/runtime/omp_defaults/omp_defaults.h"
+#include "trainer/runtime/launch_defaults/omp_defaults.h"
 
 #include <unistd.h>
 
