@@ -4,9 +4,7 @@
 # to a multiple of 4 and normalized with /mean, /std. Prints its clips/s and how many
 # clips get exactly the codes of codes.h5 (written by `motiongpt tokenize`).
 # Usage: python3 eager_tokenize.py MOTIONS_H5 VQVAE_SAFETENSORS CODES_H5 THREADS
-import json
 import os
-import struct
 import sys
 import time
 
@@ -16,22 +14,9 @@ import torch
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, '..', '..', 'tests', 'trainer_vqvae'))
+sys.path.insert(0, os.path.join(here, '..', '..', 'tests', 'common'))
 from vqvae_oracle import VQVAE  # noqa: E402
-
-
-def read_safetensors(path):
-    with open(path, 'rb') as f:
-        n = struct.unpack('<Q', f.read(8))[0]
-        header = json.loads(f.read(n))
-        data = f.read()
-    out = {}
-    for name, h in header.items():
-        if name == '__metadata__':
-            continue
-        assert h['dtype'] == 'F32', name
-        a, b = h['data_offsets']
-        out[name] = torch.from_numpy(np.frombuffer(data[a:b], dtype='<f4').reshape(h['shape']).copy())
-    return out
+from safetensors_io import read_safetensors  # noqa: E402
 
 
 def main():

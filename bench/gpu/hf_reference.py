@@ -26,12 +26,13 @@ import argparse
 import json
 import math
 import os
-import struct
 import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(REPO, "tests", "common"))
+from safetensors_io import read_safetensors  # noqa: E402  (imports torch when first used)
 
 # bf16 tolerances, C++ against HF eager on the same GPU.
 TOL = {
@@ -43,25 +44,6 @@ TOL = {
     "grad_cos_worst_min": 0.995,  # cosine of the worst single tensor
     "kv_max_abs_rel": 0.05,       # C++ KV-cache step logits vs its own full forward
 }
-
-
-def read_safetensors(path, torch):
-    """name -> tensor (CPU), without the safetensors package (the dry run has none)."""
-    with open(path, "rb") as f:
-        data = f.read()
-    (n,) = struct.unpack("<Q", data[:8])
-    header = json.loads(data[8:8 + n])
-    types = {"F32": torch.float32, "BF16": torch.bfloat16, "F16": torch.float16, "I64": torch.int64,
-             "F64": torch.float64, "I32": torch.int32}
-    out = {}
-    for name, e in header.items():
-        if name == "__metadata__":
-            continue
-        b, en = e["data_offsets"]
-        raw = bytearray(data[8 + n + b:8 + n + en])
-        t = torch.frombuffer(raw, dtype=types[e["dtype"]]) if raw else torch.empty(0, dtype=types[e["dtype"]])
-        out[name] = t.reshape(e["shape"])
-    return out
 
 
 # ---- comparisons (used by `llama` and `selftest`) ---------------------------------------
@@ -150,8 +132,8 @@ def cmd_llama(args):
     cres = json.load(open(os.path.join(cpp, "cpp.json")))
     ids = torch.tensor([inputs["tokens"]], dtype=torch.long, device=dev)
     T, P = ids.shape[1], inputs["prompt"]
-    cpp_logits = read_safetensors(os.path.join(cpp, "logits.safetensors"), torch)["logits"][0].to(dev)
-    cpp_grads = {k: v.to(dev) for k, v in read_safetensors(os.path.join(cpp, "grads.safetensors"), torch).items()}
+    cpp_logits = read_safetensors(os.path.join(cpp, "logits.safetensors"))["logits"][0].to(dev)
+    cpp_grads = {k: v.to(dev) for k, v in read_safetensors(os.path.join(cpp, "grads.safetensors")).items()}
     tv = tuple(int(x) for x in transformers.__version__.split(".")[:2])
     dtype_kw = "dtype" if tv >= (4, 56) else "torch_dtype"
     res = {"transformers": transformers.__version__, "peft": __import__("peft").__version__,
@@ -176,7 +158,7 @@ def cmd_llama(args):
     res["lora_dtype"] = str(next(iter(lora.values())).dtype)
     res["lora_parameters"] = sum(p.numel() for p in lora.values())
     # the adapter read by peft is the one the C++ wrote
-    adapter = read_safetensors(os.path.join(cpp, "adapter", "adapter_model.safetensors"), torch)
+    adapter = read_safetensors(os.path.join(cpp, "adapter", "adapter_model.safetensors"))
     res["adapter_max_abs_diff"] = max((lora[k].detach().float().cpu() - v.float()).abs().max().item()
                                       for k, v in adapter.items())
 
@@ -320,8 +302,8 @@ def cmd_vqvae(args):
 def cmd_selftest(args):
     import torch
     g = torch.Generator().manual_seed(0)
-    logits = read_safetensors(os.path.join(args.cpp, "logits.safetensors"), torch)["logits"][0]
-    grads = read_safetensors(os.path.join(args.cpp, "grads.safetensors"), torch)
+    logits = read_safetensors(os.path.join(args.cpp, "logits.safetensors"))["logits"][0]
+    grads = read_safetensors(os.path.join(args.cpp, "grads.safetensors"))
     cres = json.load(open(os.path.join(args.cpp, "cpp.json")))
     noisy = {k: v * (1 + 0.01 * torch.randn(v.shape, generator=g)) for k, v in grads.items()}
     c = compare_all(logits + 1e-3 * torch.randn(logits.shape, generator=g), cres["loss"], noisy,

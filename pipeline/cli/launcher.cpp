@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "core/install_layout.h"
@@ -16,7 +17,13 @@
 
 int main(int argc, char** argv) {
   mg::set_omp_defaults();
-  mg::flush_denormals();
+  if (mg::flush_denormals() == mg::DenormalsSetting::bad_value) {
+    // The message of every other bad setting (core/error.h), exit code 2 (kExitBadInput):
+    // this launcher links nothing that defines them.
+    std::fprintf(stderr, "motiongpt: error: MG_DENORMALS: '%s' is not a choice (hint: keep | flush, the default)\n",
+                 std::getenv("MG_DENORMALS"));
+    return 2;
+  }
   char self[PATH_MAX];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
   if (n <= 0) {

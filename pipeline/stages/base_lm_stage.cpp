@@ -1,12 +1,10 @@
+#include <spdlog/spdlog.h>
+
 #include "core/error.h"
-#include "core/log.h"
 #include "dataprep/instruct/answer_layout.h"
 #include "pipeline/stages/mpi_launch.h"
 #include "pipeline/stages/stage_list.h"
 #include "trainer/base_lm/base_lm.h"
-#include "trainer/distributed/communicator.h"
-#include "trainer/distributed/run_agreed.h"
-#include "trainer/runtime/compute_threads.h"
 
 namespace mg {
 namespace {
@@ -51,23 +49,18 @@ Stage make_base_lm_stage() {
       spdlog::info("base-lm: base_lm.create is off; using the model in {}", dir);
       return kExitOk;
     }
-    // Pretraining is data-parallel like finetune: with ranks > 1 the stage re-executes
-    // itself under mpirun (the resolved config is written into the model's folder).
-    if (!launched_by_mpi() && c.base_lm.ranks > 1 && c.base_lm.pretrain_steps > 0)
-      return launch_under_mpirun(c, "base-lm", c.base_lm.ranks, c.base_lm.mpirun, "base_lm.mpirun", dir, {});
-    std::unique_ptr<Communicator> comm = make_communicator();
-    init_logging(comm->size() > 1 ? comm->rank() : -1, c.run.log_level);
-    set_compute_threads(threads_per_process(c.run.threads, comm->local_size()));
-    const uint64_t seed = uint64_t(c.base_lm.seed > 0 ? c.base_lm.seed : c.run.seed);
-    try {
-      const BaseLmReport r = create_base_lm(dir, inputs_of(c), c.base_lm, seed, *comm);
-      if (comm->is_root())
+    // Pretraining is data-parallel like finetune; the ranks' config goes beside the logs,
+    // not into the model's folder.
+    const int ranks = c.base_lm.pretrain_steps > 0 ? c.base_lm.ranks : 1;
+    const RankLaunch launch{"base-lm", ranks, c.base_lm.mpirun, "base_lm.mpirun",
+                            c.in_work_dir("logs/base-lm.config.yaml"), {}};
+    return run_on_ranks(c, launch, [&](Communicator& comm) {
+      const uint64_t seed = uint64_t(c.base_lm.seed > 0 ? c.base_lm.seed : c.run.seed);
+      const BaseLmReport r = create_base_lm(dir, inputs_of(c), c.base_lm, seed, comm);
+      if (comm.is_root())
         spdlog::info("base-lm: LLaMA with {} parameters, vocab {} in {}", r.parameters, r.vocab_size, dir);
-    } catch (const std::exception& e) {
-      end_job_on_error(*comm, e);  // an error may be one rank's alone
-      throw;
-    }
-    return kExitOk;
+      return kExitOk;
+    });
   };
   return s;
 }

@@ -13,7 +13,6 @@
 #include "trainer/distributed/communicator.h"
 #include "trainer/evaluate/evaluate.h"
 #include "trainer/evaluate/report.h"
-#include "trainer/runtime/compute_threads.h"
 
 namespace mg {
 
@@ -21,33 +20,30 @@ namespace {
 
 int run_evaluate_stage(const Config& c, const StageArgs&) {
   const std::string output_dir = c.in_work_dir(c.evaluate.output);
-  if (!launched_by_mpi() && c.evaluate.ranks > 1)
-    return launch_under_mpirun(c, "evaluate", c.evaluate.ranks, c.evaluate.mpirun, "evaluate.mpirun", output_dir, {});
-  std::unique_ptr<Communicator> comm = make_communicator();
-  if (comm->size() > 1) {
-    init_logging(comm->rank(), c.run.log_level);
-    set_compute_threads(threads_per_process(c.run.threads, comm->local_size()));
-  }
-  EvaluateJob job;
-  job.generate = make_generate_job(c);
-  job.motions_path = c.in_work_dir(c.data.output);
-  job.codes_path = c.in_work_dir(c.tokenize.output);
-  job.opts = c.evaluate;
-  job.opts.evaluator = c.in_work_dir(c.evaluate.evaluator);
-  job.instruct = c.instruct;
-  job.caption_families = c.data.source == "synthetic";
-  job.output_dir = output_dir;
-  if (comm->is_root()) job.curves = training_curves_of(c);
-  // Stored answers are reused only by a run whose answers would be the same ones.
-  if (comm->is_root()) job.fingerprint = stage_fingerprint(make_evaluate_stage(), c);
-  broadcast_string(*comm, job.fingerprint);
-  EvaluateReport r = run_evaluate(job, *comm);
-  if (r.stopped) return kExitStopped;
-  if (comm->is_root()) {
-    std::cout << report_markdown(r, "MotionGPT evaluation (" + c.run.name + ")");
-    spdlog::info("evaluate: open {}/report.html to watch the samples beside their ground truth", output_dir);
-  }
-  return kExitOk;
+  const RankLaunch launch{"evaluate", c.evaluate.ranks, c.evaluate.mpirun, "evaluate.mpirun",
+                          output_dir + "/config.yaml", {}};
+  return run_on_ranks(c, launch, [&](Communicator& comm) {
+    EvaluateJob job;
+    job.generate = make_generate_job(c);
+    job.motions_path = c.in_work_dir(c.data.output);
+    job.codes_path = c.in_work_dir(c.tokenize.output);
+    job.opts = c.evaluate;
+    job.opts.evaluator = c.in_work_dir(c.evaluate.evaluator);
+    job.instruct = c.instruct;
+    job.caption_families = c.data.source == "synthetic";
+    job.output_dir = output_dir;
+    if (comm.is_root()) job.curves = training_curves_of(c);
+    // Stored answers are reused only by a run whose answers would be the same ones.
+    if (comm.is_root()) job.fingerprint = stage_fingerprint(make_evaluate_stage(), c);
+    broadcast_string(comm, job.fingerprint);
+    EvaluateReport r = run_evaluate(job, comm);
+    if (r.stopped) return kExitStopped;
+    if (comm.is_root()) {
+      std::cout << report_markdown(r, "MotionGPT evaluation (" + c.run.name + ")");
+      spdlog::info("evaluate: open {}/report.html to watch the samples beside their ground truth", output_dir);
+    }
+    return kExitOk;
+  });
 }
 
 }  // namespace

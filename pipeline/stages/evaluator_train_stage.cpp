@@ -39,38 +39,37 @@ int run_evaluator_train(const Config& c, const StageArgs& args) {
                  c.evaluate.evaluator);
     return kExitOk;
   }
-  if (!launched_by_mpi() && c.evaluator_train.ranks > 1) {
-    std::vector<std::string> extra;
-    if (!args.get("resume").empty()) extra.insert(extra.end(), {"--resume", args.get("resume")});
-    return launch_under_mpirun(c, "evaluator-train", c.evaluator_train.ranks, c.evaluator_train.mpirun,
-                               "evaluator_train.mpirun", evaluator_dir(c), extra);
-  }
-  std::unique_ptr<Communicator> comm = make_communicator();
-  init_logging(comm->size() > 1 ? comm->rank() : -1, c.run.log_level);
-  EvaluatorTrainJob job;
-  job.motions_path = motions_of(c);
-  job.output_dir = evaluator_dir(c);
-  job.opts = c.evaluator_train;
-  if (!args.get("resume").empty()) job.opts.resume = args.get("resume");
-  for (std::string* p : {&job.opts.glove_vectors, &job.opts.glove_words})
-    if (!p->empty()) *p = c.in_work_dir(*p);
-  job.seed = c.run.seed;
-  job.device = c.run.device;
-  job.threads = c.run.threads;
-  job.fingerprint = resume_fingerprint(c);
-  job.config_yaml = dump_config(c);
-  const EvaluatorTrainResult r = train_evaluator(job, *comm);
-  if (r.stopped_by_signal) {
-    if (comm->is_root())
-      spdlog::warn("evaluator-train: run the same command again to resume (exit code {})", kExitStopped);
-    return kExitStopped;
-  }
-  if (comm->is_root())
-    spdlog::info("evaluator-train: best step {}; real test motions R-Precision top-1/2/3 {:.3f} / {:.3f} / {:.3f}, "
-                 "MM-Dist {:.3f} ({} motions, pools of 32) -> {}", r.best_step, r.test.top1, r.test.top2, r.test.top3,
-                 r.test.mm_dist, r.test.items, job.output_dir);
-  if (comm->is_root()) write_training_curves_png(job.output_dir + "/metrics.csv", job.output_dir + "/loss.png");
-  return kExitOk;
+  std::vector<std::string> extra;
+  if (!args.get("resume").empty()) extra.insert(extra.end(), {"--resume", args.get("resume")});
+  const RankLaunch launch{"evaluator-train", c.evaluator_train.ranks, c.evaluator_train.mpirun,
+                          "evaluator_train.mpirun", evaluator_dir(c) + "/config.yaml", extra};
+  return run_on_ranks(c, launch, [&](Communicator& comm) {
+    EvaluatorTrainJob job;
+    job.motions_path = motions_of(c);
+    job.output_dir = evaluator_dir(c);
+    job.opts = c.evaluator_train;
+    if (!args.get("resume").empty()) job.opts.resume = args.get("resume");
+    for (std::string* p : {&job.opts.glove_vectors, &job.opts.glove_words})
+      if (!p->empty()) *p = c.in_work_dir(*p);
+    job.seed = c.run.seed;
+    job.device = c.run.device;
+    job.threads = c.run.threads;
+    job.fingerprint = resume_fingerprint(c);
+    job.config_yaml = dump_config(c);
+    const EvaluatorTrainResult r = train_evaluator(job, comm);
+    if (r.stopped_by_signal) {
+      if (comm.is_root())
+        spdlog::warn("evaluator-train: run the same command again to resume (exit code {})", kExitStopped);
+      return kExitStopped;
+    }
+    if (comm.is_root()) {
+      spdlog::info("evaluator-train: best step {}; real test motions R-Precision top-1/2/3 {:.3f} / {:.3f} / "
+                   "{:.3f}, MM-Dist {:.3f} ({} motions, pools of 32) -> {}", r.best_step, r.test.top1, r.test.top2,
+                   r.test.top3, r.test.mm_dist, r.test.items, job.output_dir);
+      write_training_curves_png(job.output_dir + "/metrics.csv", job.output_dir + "/loss.png");
+    }
+    return kExitOk;
+  });
 }
 
 }  // namespace

@@ -75,30 +75,26 @@ FinetuneJob make_job(const Config& c, const StageArgs& args) {
   return job;
 }
 
-int launch_finetune(const Config& c, const StageArgs& args) {
+int run_finetune_stage(const Config& c, const StageArgs& args) {
   std::vector<std::string> extra;
   if (!args.get("resume").empty()) extra.insert(extra.end(), {"--resume", args.get("resume")});
   if (args.has("allow-resume-mismatch")) extra.push_back("--allow-resume-mismatch");
-  return launch_under_mpirun(c, "finetune", c.finetune.ranks, c.finetune.mpirun, "finetune.mpirun", finetune_dir(c),
-                             extra);
-}
-
-int run_finetune_stage(const Config& c, const StageArgs& args) {
-  if (!launched_by_mpi() && c.finetune.ranks > 1) return launch_finetune(c, args);
-  std::unique_ptr<Communicator> comm = make_communicator();
-  init_logging(comm->size() > 1 ? comm->rank() : -1, c.run.log_level);
-  if (comm->size() != c.finetune.ranks && comm->is_root())
-    spdlog::info("finetune: the launcher started {} ranks (finetune.ranks {} applies only to "
-                 "self-launch)", comm->size(), c.finetune.ranks);
-  FinetuneResult r = run_finetune(make_job(c, args), *comm);
-  if (!r.stopped_by_signal) {
-    if (comm->is_root()) write_training_curves_png(finetune_dir(c) + "/metrics.csv", finetune_dir(c) + "/loss.png");
-    return kExitOk;
-  }
-  if (comm->is_root())
-    spdlog::warn("finetune: stopped by a signal after step {}, checkpoint saved; run the same command "
-                 "again to resume (exit code {})", r.steps_done, kExitStopped);
-  return kExitStopped;
+  const RankLaunch launch{"finetune", c.finetune.ranks, c.finetune.mpirun, "finetune.mpirun",
+                          finetune_dir(c) + "/config.yaml", extra};
+  return run_on_ranks(c, launch, [&](Communicator& comm) {
+    if (comm.size() != c.finetune.ranks && comm.is_root())
+      spdlog::info("finetune: the launcher started {} ranks (finetune.ranks {} applies only to "
+                   "self-launch)", comm.size(), c.finetune.ranks);
+    FinetuneResult r = run_finetune(make_job(c, args), comm);
+    if (!r.stopped_by_signal) {
+      if (comm.is_root()) write_training_curves_png(finetune_dir(c) + "/metrics.csv", finetune_dir(c) + "/loss.png");
+      return kExitOk;
+    }
+    if (comm.is_root())
+      spdlog::warn("finetune: stopped by a signal after step {}, checkpoint saved; run the same command "
+                   "again to resume (exit code {})", r.steps_done, kExitStopped);
+    return kExitStopped;
+  });
 }
 
 }  // namespace

@@ -16,7 +16,6 @@
 #include "trainer/generate/sample_writer.h"
 #include "trainer/generate/sharded_generate.h"
 #include "trainer/generate/split_prompts.h"
-#include "trainer/runtime/compute_threads.h"
 
 namespace mg {
 namespace {
@@ -217,30 +216,26 @@ Stage make_generate_stage() {
   s.outputs = [](const Config& c) { return std::vector<std::string>{c.in_work_dir(c.generate.output) + "/index.json"}; };
   s.run = [](const Config& c, const StageArgs& a) {
     const std::string mode = checked_mode(a);
-    if (!launched_by_mpi() && c.generate.ranks > 1)
-      return launch_under_mpirun(c, "generate", c.generate.ranks, c.generate.mpirun, "generate.mpirun",
-                                 c.in_work_dir(c.generate.output), a.as_argv());
-    std::unique_ptr<Communicator> comm = make_communicator();
-    if (comm->size() > 1) {
-      init_logging(comm->rank(), c.run.log_level);
-      set_compute_threads(threads_per_process(c.run.threads, comm->local_size()));
-    }
-    GenerateJob job = make_generate_job(c);
-    std::vector<PromptSource> sources;
-    const std::vector<PromptSpec> prompts =
-        mode == "from-split" ? split_prompts(c.in_work_dir(c.data.output), c.in_work_dir(c.tokenize.output),
-                                             c.generate, c.instruct, job.seed, &sources)
-                             : cli_prompts(job, a);
-    const std::vector<Json> index = generate_sharded(job, prompts, *comm);
-    if (comm->is_root()) {
-      if (mode == "from-split") write_sample_index(job.output_dir, index);
-      else report_captions(index, a, job.output_dir);
-      const std::string page = report_path(job.output_dir, mode, a);
-      write_generate_report(page, index, skeleton_by_name(job.skeleton), job.fps, training_curves_of(c),
-                            split_ground_truths(c.in_work_dir(c.data.output), prompts, sources));
-      spdlog::info("generate: {} sample(s); open {} to watch them", index.size(), page);
-    }
-    return 0;
+    const RankLaunch launch{"generate", c.generate.ranks, c.generate.mpirun, "generate.mpirun",
+                            c.in_work_dir(c.generate.output) + "/config.yaml", a.as_argv()};
+    return run_on_ranks(c, launch, [&](Communicator& comm) {
+      GenerateJob job = make_generate_job(c);
+      std::vector<PromptSource> sources;
+      const std::vector<PromptSpec> prompts =
+          mode == "from-split" ? split_prompts(c.in_work_dir(c.data.output), c.in_work_dir(c.tokenize.output),
+                                               c.generate, c.instruct, job.seed, &sources)
+                               : cli_prompts(job, a);
+      const std::vector<Json> index = generate_sharded(job, prompts, comm);
+      if (comm.is_root()) {
+        if (mode == "from-split") write_sample_index(job.output_dir, index);
+        else report_captions(index, a, job.output_dir);
+        const std::string page = report_path(job.output_dir, mode, a);
+        write_generate_report(page, index, skeleton_by_name(job.skeleton), job.fps, training_curves_of(c),
+                              split_ground_truths(c.in_work_dir(c.data.output), prompts, sources));
+        spdlog::info("generate: {} sample(s); open {} to watch them", index.size(), page);
+      }
+      return kExitOk;
+    });
   };
   return s;
 }

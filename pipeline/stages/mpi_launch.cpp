@@ -12,7 +12,9 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/log.h"
 #include "core/work_dir_lock.h"
+#include "trainer/runtime/compute_threads.h"
 
 extern char** environ;
 
@@ -55,22 +57,35 @@ int spawn_and_wait(const std::vector<std::string>& argv, const std::string& fiel
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
-}  // namespace
-
-int launch_under_mpirun(const Config& c, const std::string& stage, int ranks, const std::string& mpirun,
-                        const std::string& field, const std::string& run_dir,
-                        const std::vector<std::string>& extra_args) {
-  make_dirs(run_dir);
-  const std::string config_file = run_dir + "/config.yaml";
-  write_file_atomically(config_file, dump_config(c));
-  std::vector<std::string> argv = {mpirun, "--allow-run-as-root", "--oversubscribe", "-np", std::to_string(ranks)};
+// Writes the resolved config to launch.config_file and runs
+// `<mpirun> --allow-run-as-root --oversubscribe -np ranks <this executable> <stage>
+//  --config <config_file> <extra_args>`.
+int launch_under_mpirun(const Config& c, const RankLaunch& launch) {
+  make_dirs(std::filesystem::path(launch.config_file).parent_path().string());
+  write_file_atomically(launch.config_file, dump_config(c));
+  const std::string np = std::to_string(launch.ranks);
+  std::vector<std::string> argv = {launch.mpirun, "--allow-run-as-root", "--oversubscribe", "-np", np};
   // The ranks run under this process's work-dir lock; -x carries its token to ranks on
   // other hosts too.
   if (std::getenv(WorkDirLock::env_name())) argv.insert(argv.end(), {"-x", WorkDirLock::env_name()});
-  argv.insert(argv.end(), {std::filesystem::read_symlink("/proc/self/exe").string(), stage, "--config", config_file});
-  argv.insert(argv.end(), extra_args.begin(), extra_args.end());
-  spdlog::info("{}: launching {} ranks: {} -np {} ... --config {}", stage, ranks, mpirun, ranks, config_file);
-  return spawn_and_wait(argv, field);
+  argv.insert(argv.end(), {std::filesystem::read_symlink("/proc/self/exe").string(), launch.stage, "--config",
+                           launch.config_file});
+  argv.insert(argv.end(), launch.extra_args.begin(), launch.extra_args.end());
+  spdlog::info("{}: launching {} ranks: {} -np {} ... --config {}", launch.stage, np, launch.mpirun, np,
+               launch.config_file);
+  return spawn_and_wait(argv, launch.field);
+}
+
+}  // namespace
+
+int run_on_ranks(const Config& c, const RankLaunch& launch, const std::function<int(Communicator&)>& body) {
+  if (!launched_by_mpi() && launch.ranks > 1) return launch_under_mpirun(c, launch);
+  std::unique_ptr<Communicator> comm = make_communicator();
+  if (comm->size() > 1) {
+    init_logging(comm->rank(), c.run.log_level);
+    set_compute_threads(threads_per_process(c.run.threads, comm->local_size()));
+  }
+  return body(*comm);
 }
 
 }  // namespace mg

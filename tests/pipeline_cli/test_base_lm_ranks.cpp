@@ -1,5 +1,6 @@
 // `base-lm` with base_lm.ranks 2 re-executes itself under mpirun (as finetune does): both
-// ranks pretrain, rank 0 writes the one model folder, and the run reaches the losses of a
+// ranks pretrain, rank 0 writes the one model folder (the ranks' config.yaml kept out of
+// it), and the run reaches the losses of a
 // one-process run to float rounding (trainer_base_lm.mpi_pretrain compares the weights).
 #include <gtest/gtest.h>
 
@@ -39,6 +40,9 @@ TEST(BaseLmRanks, TwoRanksUnderMpirunPretrainTheModelOneProcessDoes) {
   EXPECT_NE(log1.find("pretrained 8 steps on 1 rank in"), std::string::npos) << log1;
   EXPECT_NE(log2.find("launching 2 ranks"), std::string::npos) << log2;
   EXPECT_NE(log2.find("[r0] base-lm: pretrained 8 steps on 2 ranks in"), std::string::npos) << log2;
+  // The ranks' config goes beside the logs: the model's folder keeps the HF layout.
+  EXPECT_TRUE(std::filesystem::exists(two + "/logs/base-lm.config.yaml"));
+  EXPECT_FALSE(std::filesystem::exists(two + "/base_lm/config.yaml"));
   for (const char* f : {"config.json", "model.safetensors", "tokenizer.model"})
     EXPECT_EQ(std::filesystem::file_size(one + "/base_lm/" + f), std::filesystem::file_size(two + "/base_lm/" + f)) << f;
   const auto [first1, last1] = losses(log1);

@@ -4,7 +4,7 @@ float64, one sequence at a time (no padding, so the C++ batched right-padding ma
 against it).
 
   make DIR CONFIG_JSON DTYPE SEED   write a random HF model folder (safetensors written
-                                     by hand with struct + json: F32 or BF16)
+                                     by tests/common/safetensors_io.py: F32 or BF16)
   logits DIR IDS_JSON OUT_PREFIX [ADAPTER_DIR]
                                      per sequence i, write OUT_PREFIX<i>.npy (T_i, V)
   cases JOBS_JSON                    [{dir, config, dtype, seed, ids, out}, ...]: make then
@@ -16,50 +16,23 @@ against it).
 import json
 import math
 import os
-import struct
 import sys
 
 import numpy as np
 import torch
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import safetensors_io  # noqa: E402
+
 torch.set_default_dtype(torch.float64)
 
 
 def write_safetensors(path, tensors, dtype):
-    header, blobs, off = {}, [], 0
-    for name, t in tensors.items():
-        if dtype == "BF16":
-            raw = t.to(torch.float32).to(torch.bfloat16).view(torch.int16).numpy().tobytes()
-        else:
-            raw = t.to(torch.float32).numpy().tobytes()
-        header[name] = {"dtype": dtype, "shape": list(t.shape), "data_offsets": [off, off + len(raw)]}
-        blobs.append(raw)
-        off += len(raw)
-    header["__metadata__"] = {"format": "pt"}
-    h = json.dumps(header).encode()
-    h += b" " * ((8 - len(h) % 8) % 8)
-    with open(path, "wb") as f:
-        f.write(struct.pack("<Q", len(h)) + h + b"".join(blobs))
+    safetensors_io.write_safetensors(path, tensors, dtype, {"format": "pt"})
 
 
 def read_safetensors(path):
-    data = open(path, "rb").read()
-    (n,) = struct.unpack("<Q", data[:8])
-    header = json.loads(data[8:8 + n])
-    base, out = 8 + n, {}
-    for name, e in header.items():
-        if name == "__metadata__":
-            continue
-        b, en = e["data_offsets"]
-        raw = data[base + b:base + en]
-        if e["dtype"] == "F32":
-            arr = torch.from_numpy(np.frombuffer(raw, dtype="<f4").copy())
-        elif e["dtype"] == "BF16":
-            arr = torch.from_numpy(np.frombuffer(raw, dtype="<i2").copy()).view(torch.bfloat16)
-        else:
-            raise SystemExit("oracle: unsupported dtype " + e["dtype"])
-        out[name] = arr.to(torch.float64).reshape(e["shape"])
-    return out
+    return {k: t.to(torch.float64) for k, t in safetensors_io.read_safetensors(path).items()}
 
 
 def make(dirname, cfg, dtype, seed):

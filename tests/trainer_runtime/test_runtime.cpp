@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <thread>
 
 #if defined(__SSE__) || defined(__x86_64__)
@@ -116,7 +117,7 @@ class SavedFloatControl : public ::testing::Test {
 // Arithmetic of a thread created after flush_denormals(), on plain floats and in a libtorch
 // kernel: a product below FLT_MIN is 0 (flush to zero) and a subnormal operand reads as 0.
 TEST_F(SavedFloatControl, FlushedInThreadsCreatedAfterwards) {
-  ASSERT_TRUE(flush_denormals());
+  ASSERT_EQ(flush_denormals(), DenormalsSetting::flushed);
   float product = -1, operand = -1, tensor = -1;
   bool flushed = false;
   std::thread([&] {
@@ -136,12 +137,22 @@ TEST_F(SavedFloatControl, FlushedInThreadsCreatedAfterwards) {
 TEST_F(SavedFloatControl, KeptWhenTheUserAsks) {
   _mm_setcsr(saved_ & ~0x8040u);
   setenv("MG_DENORMALS", "keep", 1);
-  EXPECT_FALSE(flush_denormals());
+  EXPECT_EQ(flush_denormals(), DenormalsSetting::kept);
   EXPECT_FALSE(denormals_flushed());
   volatile float tiny = 1e-30f, scale = 1e-10f;
   const float product = tiny * scale;
   EXPECT_GT(product, 0.0f);
   EXPECT_LT(product, 1.2e-38f);
+}
+
+// A value that is neither choice changes nothing: the caller refuses it.
+TEST_F(SavedFloatControl, AnotherValueIsRefusedAndChangesNothing) {
+  _mm_setcsr(saved_ & ~0x8040u);
+  setenv("MG_DENORMALS", "Keep", 1);
+  EXPECT_EQ(flush_denormals(), DenormalsSetting::bad_value);
+  EXPECT_FALSE(denormals_flushed());
+  setenv("MG_DENORMALS", "flush", 1);
+  EXPECT_EQ(flush_denormals(), DenormalsSetting::flushed);
 }
 #endif
 
@@ -155,6 +166,16 @@ TEST(FlushDenormals, EveryStageOfTheLauncherLogsIt) {
   CommandResult kept = run_command("env MG_DENORMALS=keep " + bin + " prepare --set run.work_dir=" + (dir / "b"));
   ASSERT_EQ(kept.exit_code, 0) << kept.output;
   EXPECT_EQ(read_file(dir / "b/logs/prepare.log").find("subnormal floats"), std::string::npos);
+}
+
+// A misspelt MG_DENORMALS stops the launcher before anything runs: exit 2, the variable
+// named, no work dir written.
+TEST(FlushDenormals, TheLauncherRefusesAnotherValue) {
+  TempDir dir;
+  CommandResult r = run_command("env MG_DENORMALS=off " + motiongpt_bin() + " prepare --set run.work_dir=" + (dir / "c"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("MG_DENORMALS: 'off' is not a choice"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "c"));
 }
 
 }  // namespace

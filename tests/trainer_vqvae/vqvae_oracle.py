@@ -2,12 +2,15 @@
 # docs/method.md#vq-vae (T2M-GPT design), used as the oracle of
 # the import test and as the baseline of bench/vqvae. Module names follow the reference
 # state dict (docs/formats.md#vq-vae-weights) so `state_dict()` keys are the checkpoint names.
-import json
-import struct
+import os
+import sys
 
 import numpy as np
 import torch
 import torch.nn as nn
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import safetensors_io  # noqa: E402
 
 
 class ResConv1DBlock(nn.Module):
@@ -91,21 +94,8 @@ class VQVAE(nn.Module):
 
 
 def save_safetensors(path, tensors):
-    """Writes a safetensors file by hand (8-byte LE header length, JSON, raw data)."""
-    header, blobs, offset = {}, [], 0
-    for name, t in tensors.items():
-        data = t.detach().contiguous().numpy().astype('<f4').tobytes()
-        header[name] = {'dtype': 'F32', 'shape': list(t.shape),
-                        'data_offsets': [offset, offset + len(data)]}
-        blobs.append(data)
-        offset += len(data)
-    text = json.dumps(header).encode()
-    text += b' ' * ((8 - len(text) % 8) % 8)
-    with open(path, 'wb') as f:
-        f.write(struct.pack('<Q', len(text)))
-        f.write(text)
-        for b in blobs:
-            f.write(b)
+    """Writes `tensors` as float32 safetensors (tests/common/safetensors_io.py)."""
+    safetensors_io.write_safetensors(path, tensors, "F32")
 
 
 def reference_state(model):

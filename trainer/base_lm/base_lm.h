@@ -27,7 +27,8 @@ struct BaseLmInputs {
 // tokenizer is missing or not SentencePiece, the sizes are inconsistent (hidden not
 // divisible by heads, heads by kv_heads) or the pretraining inputs are bad.
 // Called by every rank of `comm` (pretrain_base shares the steps among them); rank 0
-// writes the folder and fills copy_accuracy.
+// writes the folder and fills copy_accuracy. With several ranks, an error on any one of
+// them ends the job (end_job_on_error), as finetune's does.
 BaseLmReport create_base_lm(const std::string& dir, const BaseLmInputs& inputs, const BaseLmOptions& opts,
                             uint64_t seed, Communicator& comm);
 

@@ -122,7 +122,8 @@ MotionGenerator::~MotionGenerator() = default;
 
 const MotionDecoder& MotionGenerator::decoder() const { return impl_->decoder; }
 
-std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec>& prompts) const {
+std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec>& prompts,
+                                                    Decoding decoding) const {
   const GenerateJob& job = impl_->job;
   validate(prompts, job.vqvae.nb_code);
   const bool was_training = impl_->model->is_training();
@@ -166,7 +167,7 @@ std::vector<SampleResult> MotionGenerator::generate(const std::vector<PromptSpec
     SampleResult& r = results[i] = std::move(candidates[chosen]);
     r.candidate = int64_t(chosen);
     r.candidates = int64_t(candidates.size());
-    if (!r.codes.empty()) {
+    if (decoding == Decoding::motions && !r.codes.empty()) {
       DecodedMotion m = impl_->decoder.decode(r.codes);
       r.features = std::move(m.features);
       r.joints = std::move(m.positions);

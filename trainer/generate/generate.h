@@ -57,13 +57,17 @@ struct SampleResult {
   std::string error;                // strict parse failure reason
   int64_t candidate = 0;            // which sampled candidate this is (key prompts with
   int64_t candidates = 1;           // generate.key_candidates > 1), of how many
-  std::vector<float> features;      // (4L, D) de-normalized; empty when no codes
+  std::vector<float> features;      // (4L, D) de-normalized; empty without codes or decoding
   std::vector<float> joints;        // (4L, J, 3)
   std::string dir;                  // where its files are
 };
 
 class LlamaModel;
 class MotionDecoder;
+
+// Whether generate() decodes the kept answers into features and joints, or leaves that to
+// a caller that decodes the codes itself (evaluate, which also decodes stored answers).
+enum class Decoding { motions, codes_only };
 
 // The fine-tuned model ready to answer prompts: tokenizer, LLaMA + adapter, the code
 // grammar and the VQ-VAE decoder, loaded once.
@@ -79,7 +83,8 @@ class MotionGenerator {
   // names; mg::Error BadInput otherwise), then generates opts.batch_size at a time with
   // continuous batching and decodes the answers; a key prompt is answered
   // opts.key_candidates times and the best kept (key_candidates.h). Writes no files.
-  std::vector<SampleResult> generate(const std::vector<PromptSpec>& prompts) const;
+  std::vector<SampleResult> generate(const std::vector<PromptSpec>& prompts,
+                                     Decoding decoding = Decoding::motions) const;
   const MotionDecoder& decoder() const;
 
  private:

@@ -17,14 +17,15 @@ constexpr unsigned kDenormalsAreZero = 0x0040;  // subnormal operands read as 0
 }  // namespace
 #endif
 
-bool flush_denormals() {
+DenormalsSetting flush_denormals() {
   const char* choice = std::getenv("MG_DENORMALS");
-  if (choice && std::strcmp(choice, "keep") == 0) return false;
+  if (choice && std::strcmp(choice, "keep") == 0) return DenormalsSetting::kept;
+  if (choice && *choice && std::strcmp(choice, "flush") != 0) return DenormalsSetting::bad_value;
 #ifdef MG_HAS_MXCSR
   _mm_setcsr(_mm_getcsr() | kFlushToZero | kDenormalsAreZero);
-  return true;
+  return DenormalsSetting::flushed;
 #else
-  return false;
+  return DenormalsSetting::kept;
 #endif
 }
 

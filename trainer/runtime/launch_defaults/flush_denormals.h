@@ -1,6 +1,6 @@
 #pragma once
 // Subnormal floats flushed to zero for the whole process (x86: MXCSR FTZ and DAZ), unless
-// the user sets MG_DENORMALS=keep.
+// the user sets MG_DENORMALS=keep (`flush`, empty or unset: flush; anything else is refused).
 //
 // Why: a trained model's softmax gives probabilities below FLT_MIN (exp(-90) and less),
 // and they flow on through the backward pass's matrix products. Arithmetic on subnormal
@@ -16,9 +16,16 @@
 
 namespace mg {
 
+enum class DenormalsSetting {
+  flushed,    // FTZ and DAZ set on the calling thread
+  kept,       // MG_DENORMALS=keep, or a CPU without the control
+  bad_value,  // MG_DENORMALS holds something else: nothing changed, the caller refuses to run
+};
+
 // Sets flush-to-zero and denormals-are-zero on the calling thread unless MG_DENORMALS is
-// "keep". Returns whether it did (false as well on CPUs without the control).
-bool flush_denormals();
+// "keep"; a value other than "keep", "flush" or empty is refused (a typo must not silently
+// give the other behaviour).
+DenormalsSetting flush_denormals();
 
 // Whether the calling thread flushes subnormals (to log it, and for tests).
 bool denormals_flushed();
