@@ -75,6 +75,7 @@ base_lm:
   kv_heads: 2
   pretrain_steps: 3000       # copying forms around step 1000-1500 (logged as it trains)
   pretrain_copy_share: 0.5   # half the documents are copies of random codes
+  ranks: 2                   # pretrains on both cores under mpirun, as finetune does (bench/README.md#base-lm-2-ranks-against-1)
 
 model:
   dir: base_lm
