@@ -1,7 +1,7 @@
 // `base-lm` with base_lm.ranks 2 re-executes itself under mpirun (as finetune does): both
 // ranks pretrain, rank 0 writes the one model folder (the ranks' config.yaml kept out of
-// it), and the run reaches the losses of a
-// one-process run to float rounding (trainer_base_lm.mpi_pretrain compares the weights).
+// it), and the run reaches the losses of a one-process run to float rounding
+// (trainer_base_lm.mpi_pretrain compares the weights).
 #include <gtest/gtest.h>
 
 #include <filesystem>
