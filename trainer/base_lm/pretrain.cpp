@@ -56,12 +56,12 @@ PretrainReport pretrain_base(LlamaModel& model, const PretrainCorpus& corpus, co
   schedule.warmup_steps = o.pretrain_warmup;
   schedule.total_steps = o.pretrain_steps;
   schedule.decay = LrSchedule::Decay::Cosine;
-  // With several ranks, the step's gradients are summed as one flat buffer (its loss apart).
+  // With several ranks, one allreduce per step sums [the gradients | the loss sum].
   std::optional<FlatGradients> grads;
   std::vector<float> sync;
   if (comm.size() > 1) {
     grads.emplace(adam.params());
-    sync.resize(grads->size());
+    sync.resize(grads->size() + 1);
   }
   PretrainReport r;
   const auto t0 = std::chrono::steady_clock::now();
@@ -97,9 +97,10 @@ PretrainReport pretrain_base(LlamaModel& model, const PretrainCorpus& corpus, co
     }
     if (grads) {
       grads->gather(sync.data());
+      sync.back() = float(loss_sum);
       comm.allreduce_sum(sync.data(), sync.size());
       grads->scatter(sync.data());
-      comm.allreduce_sum(&loss_sum, 1);
+      loss_sum = sync.back();
     }
     {
       torch::NoGradGuard no_grad;
