@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "trainer/runtime/torch_draws.h"
 
 namespace mg {
 
@@ -42,7 +43,7 @@ torch::Tensor sample_next(const torch::Tensor& logits, const torch::Tensor& allo
     if (!temperatures.empty()) row.temperature = temperatures[size_t(i)];
     if (row.temperature <= 0) { out[size_t(i)] = x[i].argmax().item<int64_t>(); continue; }
     auto probs = filtered_probabilities(x[i], row);
-    out[size_t(i)] = torch::multinomial(probs, 1, false, generators[size_t(i)]).item<int64_t>();
+    out[size_t(i)] = draw_categorical(probs, generators[size_t(i)]);  // torch::multinomial's draw
   }
   return torch::tensor(out, torch::kLong);
 }

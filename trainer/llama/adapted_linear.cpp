@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "trainer/llama/decode_gemv.h"
 #include "trainer/llama/llama_model.h"
+#include "trainer/runtime/torch_draws.h"
 
 namespace mg {
 
@@ -44,7 +45,7 @@ torch::Tensor AdaptedLinear::forward(const torch::Tensor& x) {
   torch::Tensor y = merged_.defined() ? frozen_product(x, merged_) : frozen_product(x, weight_, scales_);
   if (!has_lora() || merged()) return y;
   torch::Tensor xl = x.to(lora_a_.scalar_type());
-  if (dropout_ > 0 && is_training()) xl = torch::dropout(xl, dropout_, true);
+  if (dropout_ > 0 && is_training()) xl = train_dropout(xl, dropout_);
   torch::Tensor delta = torch::linear(torch::linear(xl, lora_a_), lora_b_).mul(scale_);
   return y + delta.to(y.scalar_type());
 }

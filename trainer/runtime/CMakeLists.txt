@@ -10,3 +10,8 @@ add_subdirectory(launch_defaults)
 function(mg_link_runtime target)
   target_link_libraries(${target} PRIVATE mg_trainer_runtime mg_launch_defaults)
 endfunction()
+
+# torch_draws.cpp passes 32-byte vectors between helpers of its own, compiled for AVX2 and
+# for the baseline (target_clones): GCC's -Wpsabi note on that ABI does not apply inside
+# one file. (A file with its own options compiles outside the unity batches.)
+set_source_files_properties(torch_draws.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
