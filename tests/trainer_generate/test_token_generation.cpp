@@ -182,5 +182,32 @@ TEST_F(TokenGeneration, ContinuousBatchingGivesEachPromptItsOwnAnswerInFewerStep
   }
 }
 
+TEST_F(TokenGeneration, APromptRepeatedInARowIsPrefilledOnceAndAnsweredAsAlone) {
+  // Key candidates and MultiModality repeat a prompt with other seeds: consecutive twins
+  // admitted into freed slots copy the prefill before them instead of computing it.
+  std::vector<std::vector<int64_t>> rows;
+  std::vector<uint64_t> seeds;
+  const auto base = prompts();
+  for (int k = 0; k < 16; ++k) {
+    rows.push_back(base[size_t(k / 4) % base.size()]);
+    seeds.push_back(uint64_t(500 + 3 * k));
+  }
+  CodeGrammar grammar(*tok_, test::kTinyCodebook, 6);
+  TokenGenerationOptions opt;
+  opt.sampling = {1.0, 0, 1.0};
+  opt.max_new_tokens = 24;
+  opt.eos_id = tok_->eos_id();
+  opt.slots = 3;
+  GenerationStats stats;
+  const auto batched = generate_tokens(*lm_.model, rows, seeds, opt, &grammar, &stats);
+  EXPECT_GT(stats.copied_prefills, 0);
+  EXPECT_LT(stats.copied_prefills, 16 - 3);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto alone = generate_tokens(*lm_.model, {rows[i]}, {seeds[i]}, opt, &grammar)[0];
+    EXPECT_EQ(batched[i].tokens, alone.tokens) << "row " << i;
+    EXPECT_EQ(batched[i].ended, alone.ended) << "row " << i;
+  }
+}
+
 }  // namespace
 }  // namespace mg

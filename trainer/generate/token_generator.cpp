@@ -66,6 +66,7 @@ class Batch {
     return std::all_of(row_.begin(), row_.end(), [](int64_t r) { return r < 0; });
   }
   std::vector<CodeGrammar::State>& states() { return states_; }
+  int64_t copied_prefills() const { return copied_prefills_; }
 
   // Puts prompts[p] into slot i for each (i, p), and computes their next-token logits:
   // all slots at once in one batched prefill, or each new one alone (its cache row only).
@@ -88,6 +89,17 @@ class Batch {
       return;
     }
     for (auto [i, p] : entries) {
+      const int64_t len = int64_t(seqs_[size_t(i)].size());
+      cache_.lengths[i] = len;
+      if (seqs_[size_t(i)] == last_prefill_.tokens) {  // a key candidate's or MultiModality's twin
+        for (size_t l = 0; l < cache_.k.size(); ++l) {
+          cache_.k[l][i].narrow(1, 0, len).copy_(last_prefill_.k[l]);
+          cache_.v[l][i].narrow(1, 0, len).copy_(last_prefill_.v[l]);
+        }
+        logits_[i].copy_(last_prefill_.logits);
+        ++copied_prefills_;
+        continue;
+      }
       // The slot's cache row as a batch of one (views: the writes land in the batch's
       // cache); positions restart at 0, so the old answer's entries are overwritten or
       // masked.
@@ -97,12 +109,18 @@ class Batch {
         row.v.push_back(cache_.v[l].narrow(0, i, 1));
       }
       row.lengths = torch::zeros({1}, torch::kLong);
-      const int64_t len = int64_t(seqs_[size_t(i)].size());
       torch::Tensor l = last_logits(model_.forward_cached(pad_rows({seqs_[size_t(i)]}, len).to(dev_), row,
                                                           torch::tensor({len}, torch::kLong).to(dev_)),
                                     {len});
-      cache_.lengths[i] = len;
       logits_[i].copy_(l[0]);
+      last_prefill_.tokens = seqs_[size_t(i)];
+      last_prefill_.k.clear();
+      last_prefill_.v.clear();
+      for (size_t j = 0; j < cache_.k.size(); ++j) {
+        last_prefill_.k.push_back(cache_.k[j][i].narrow(1, 0, len).clone());
+        last_prefill_.v.push_back(cache_.v[j][i].narrow(1, 0, len).clone());
+      }
+      last_prefill_.logits = l[0].clone();
     }
   }
 
@@ -164,6 +182,15 @@ class Batch {
   std::vector<int64_t> produced_;             // answer tokens so far
   KvCache cache_;
   torch::Tensor logits_;
+  // The last prompt prefilled alone, its cache entries and next-token logits: the same
+  // prompt admitted next is copied, not computed again (a prefill of one row is a function
+  // of its tokens alone, so the copy is what the computation would give, bit for bit).
+  struct Prefill {
+    std::vector<int64_t> tokens;
+    std::vector<torch::Tensor> k, v;  // per layer (kv heads, tokens, head dim)
+    torch::Tensor logits;             // (V)
+  } last_prefill_;
+  int64_t copied_prefills_ = 0;
 };
 
 }  // namespace
@@ -241,6 +268,7 @@ std::vector<GeneratedTokens> generate_tokens(LlamaModel& model,
     if (std::find(fed.begin(), fed.end(), true) != fed.end()) batch.decode(fed);
     fill();
   }
+  if (stats) stats->copied_prefills = batch.copied_prefills();
   return out;
 }
 

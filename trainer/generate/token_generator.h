@@ -43,6 +43,7 @@ struct GenerationStats {
   int64_t steps = 0;         // decoding steps (one model call each)
   int64_t row_steps = 0;     // rows that drew a token, summed over the steps
   int64_t slots = 0;         // rows of the batch: row_steps / (steps * slots) is its use
+  int64_t copied_prefills = 0;  // prompts admitted alone whose prefill was the one before's
 };
 
 struct GeneratedTokens {
