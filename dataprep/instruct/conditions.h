@@ -29,6 +29,15 @@ std::vector<size_t> sample_key_positions(size_t length, int key_min, int key_max
 std::vector<size_t> condition_positions(TaskKind task, size_t length, const InstructOptions& options,
                                         SplitMix64& rng);
 
+// How an in-betweening condition divides into its first and its last pose: the first
+// init_codes codes and the last last_codes codes of the motion (instruct.init_codes /
+// last_codes), capped by the motion's length as choose_condition caps them.
+struct ConditionSplit {
+  int init_codes = 1;
+  int last_codes = 1;
+};
+inline ConditionSplit condition_split(const InstructOptions& o) { return {o.init_codes, o.last_codes}; }
+
 // The number of first codes a predict prompt gives of a sequence of `length` codes.
 size_t predict_codes(size_t length, double min_fraction, double max_fraction, SplitMix64& rng);
 

@@ -24,6 +24,7 @@ GenerateJob make_generate_job(const Config& c) {
   job.fps = m.fps;
   job.opts = c.generate;
   job.layouts = AnswerLayouts(c.instruct);
+  job.split = condition_split(c.instruct);
   job.seed = uint64_t(c.generate.seed > 0 ? c.generate.seed : c.run.seed);
   job.device = c.run.device;
   job.output_dir = c.in_work_dir(c.generate.output);

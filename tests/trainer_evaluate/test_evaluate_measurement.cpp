@@ -74,7 +74,7 @@ class StubAnswers : public AnswerSource {
       std::vector<int64_t> codes = items_[p.item].codes;
       if (ignore_ || p.prompt.task == TaskKind::T2M)
         for (int64_t& c : codes) c = (c * 7 + 3) % 16;  // a different motion of the same length
-      out.push_back({codes, true});
+      out.push_back({codes, true, ""});
       ++answered;
     }
     return out;
@@ -152,17 +152,17 @@ TEST(EvaluateMeasurement, ReportSamplesPlayTheGroundTruthBesideTheAnswersWithThe
     const std::vector<int64_t>& shown = s.figures[1].condition_frames;
     ASSERT_FALSE(truth.empty()) << s.task;
     for (int64_t fr : truth) EXPECT_NE(std::find(shown.begin(), shown.end(), fr), shown.end()) << s.task << " " << fr;
-    if (s.task == "init") EXPECT_EQ(truth, (std::vector<int64_t>{0, 1, 2, 3}));
-    if (s.task == "last") EXPECT_EQ(truth.back(), item.frames - 1);
-    if (s.task == "key") EXPECT_EQ(truth.size(), 4 * s.condition.size());
+    if (s.task == "init") { EXPECT_EQ(truth, (std::vector<int64_t>{0, 1, 2, 3})); }
+    if (s.task == "last") { EXPECT_EQ(truth.back(), item.frames - 1); }
+    if (s.task == "key") { EXPECT_EQ(truth.size(), 4 * s.condition.size()); }
   }
   const HtmlReport page = report_page(r, {&humanml3d_skeleton(), 20, {}});
   ASSERT_EQ(page.samples.size(), r.samples.size());
   for (const ReportSample& s : page.samples) {
     const size_t marked = size_t(std::count(s.condition_code.begin(), s.condition_code.end(), true));
     EXPECT_EQ(marked, s.condition.size()) << s.task;
-    if (s.task == "init") EXPECT_TRUE(s.condition_code.front());
-    if (s.task == "last") EXPECT_TRUE(s.condition_code.back());
+    if (s.task == "init") { EXPECT_TRUE(s.condition_code.front()); }
+    if (s.task == "last") { EXPECT_TRUE(s.condition_code.back()); }
   }
   EXPECT_EQ(page.tables.size(), 3u);  // generation (the evaluator's note), pose conditions, samples
   write_report(f.dir / "with_page", r, {&humanml3d_skeleton(), 20, {}});
@@ -325,21 +325,25 @@ TEST(EvaluateResume, ADamagedPartNamesItsFileAndField) {
 
 TEST(ConditionMatch, AtItsPlace) {
   const std::vector<int64_t> a = {5, 6, 7, 8, 9};
-  EXPECT_TRUE(reproduces_condition(TaskKind::Init, a, {5}));
-  EXPECT_FALSE(reproduces_condition(TaskKind::Init, a, {6}));
-  EXPECT_TRUE(reproduces_condition(TaskKind::Last, a, {9}));
-  EXPECT_FALSE(reproduces_condition(TaskKind::Last, a, {8}));
-  EXPECT_TRUE(reproduces_condition(TaskKind::Key, a, {5, 7, 9}));
-  EXPECT_FALSE(reproduces_condition(TaskKind::Key, a, {7, 5}));  // order matters
-  EXPECT_FALSE(reproduces_condition(TaskKind::Key, a, {5, 5}));
-  EXPECT_TRUE(reproduces_condition(TaskKind::Inbetween, a, {5, 9}));
-  EXPECT_FALSE(reproduces_condition(TaskKind::Inbetween, a, {5, 8}));
-  EXPECT_FALSE(reproduces_condition(TaskKind::Init, {}, {5}));
+  EXPECT_TRUE(reproduces_condition(TaskKind::Init, a, {5}, {}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Init, a, {6}, {}));
+  EXPECT_TRUE(reproduces_condition(TaskKind::Last, a, {9}, {}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Last, a, {8}, {}));
+  EXPECT_TRUE(reproduces_condition(TaskKind::Key, a, {5, 7, 9}, {}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Key, a, {7, 5}, {}));  // order matters
+  EXPECT_FALSE(reproduces_condition(TaskKind::Key, a, {5, 5}, {}));
+  EXPECT_TRUE(reproduces_condition(TaskKind::Inbetween, a, {5, 9}, {}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Inbetween, a, {5, 8}, {}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Init, {}, {5}, {}));
   // predict gives the first codes as init does, inbetween_notext as inbetween.
-  EXPECT_TRUE(reproduces_condition(TaskKind::Predict, a, {5, 6}));
-  EXPECT_FALSE(reproduces_condition(TaskKind::PredictNoText, a, {5, 7}));
-  EXPECT_TRUE(reproduces_condition(TaskKind::InbetweenNoText, a, {5, 9}));
-  EXPECT_THROW(reproduces_condition(TaskKind::M2T, a, a), Error);
+  EXPECT_TRUE(reproduces_condition(TaskKind::Predict, a, {5, 6}, {}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::PredictNoText, a, {5, 7}, {}));
+  EXPECT_TRUE(reproduces_condition(TaskKind::InbetweenNoText, a, {5, 9}, {}));
+  EXPECT_THROW(reproduces_condition(TaskKind::M2T, a, a, {}), Error);
+  // In-betweening as instruct.init_codes / last_codes divide the condition.
+  EXPECT_TRUE(reproduces_condition(TaskKind::Inbetween, a, {5, 6, 9}, {2, 1}));
+  EXPECT_FALSE(reproduces_condition(TaskKind::Inbetween, a, {5, 6, 9}, {1, 2}));  // would end 6, 9
+  EXPECT_TRUE(reproduces_condition(TaskKind::Inbetween, a, {5, 8, 9}, {1, 2}));
 }
 
 // The tasks of our own (predict, the text-free ones): copied codes reach the floor as for

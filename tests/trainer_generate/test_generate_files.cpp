@@ -31,6 +31,25 @@ std::vector<PromptSpec> three_prompts() {
   return {t2m, init, key};
 }
 
+// The windows marked as the condition's, per task shape; in-betweening's first and last
+// poses as instruct.init_codes / last_codes divide the condition.
+TEST(ConditionWindows, FollowTheConditionsShapeAndSplit) {
+  using W = std::vector<int64_t>;
+  const W codes = {5, 6, 7, 8, 9};
+  EXPECT_EQ(condition_windows(TaskKind::Init, codes, {5, 6}, {}), (W{0, 1}));
+  EXPECT_EQ(condition_windows(TaskKind::Predict, codes, {5, 6, 7}, {}), (W{0, 1, 2}));
+  EXPECT_EQ(condition_windows(TaskKind::Last, codes, {9}, {}), (W{4}));
+  EXPECT_EQ(condition_windows(TaskKind::Inbetween, codes, {5, 9}, {}), (W{0, 4}));
+  EXPECT_EQ(condition_windows(TaskKind::Inbetween, codes, {5, 6, 9}, {2, 1}), (W{0, 1, 4}));
+  EXPECT_EQ(condition_windows(TaskKind::InbetweenNoText, codes, {5, 8, 9}, {1, 2}), (W{0, 3, 4}));
+  // A two-code answer to a 2 + 2 condition (the runs overlap): each window once.
+  EXPECT_EQ(condition_windows(TaskKind::Inbetween, {5, 9}, {5, 9, 5, 9}, {2, 2}), (W{0, 1}));
+  EXPECT_EQ(condition_windows(TaskKind::Key, codes, {6, 9}, {}), (W{1, 4}));
+  EXPECT_EQ(condition_windows(TaskKind::Key, codes, {9, 6}, {}), (W{4}));  // in order only
+  EXPECT_TRUE(condition_windows(TaskKind::T2M, codes, {}, {}).empty());
+  EXPECT_EQ(condition_frames(TaskKind::Inbetween, codes, {5, 6, 9}, {2, 1}, 2), (W{0, 1, 2, 3, 8, 9}));
+}
+
 TEST(GenerateFiles, EverySampleOpensAndAgrees) {
   MG_REQUIRE_FIXTURES();
   MG_REQUIRE_PYTHON("numpy,PIL");
@@ -67,7 +86,7 @@ TEST(GenerateFiles, EverySampleOpensAndAgrees) {
         hit = true, ++next_key;
       for (int64_t u = 0; hit && u < 4; ++u) expect.push_back(int64_t(wi) * 4 + u);
     }
-    EXPECT_EQ(condition_frames(r, 4), expect);
+    EXPECT_EQ(condition_frames(r, ConditionSplit{}, 4), expect);
   }
   // numpy, PIL and json read every file; the checks are in the script.
   std::string script =

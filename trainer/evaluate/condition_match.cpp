@@ -18,7 +18,7 @@ bool ends_with(const std::vector<int64_t>& a, const int64_t* c, size_t n) {
 }  // namespace
 
 bool reproduces_condition(TaskKind task, const std::vector<int64_t>& answer, const std::vector<int64_t>& condition,
-                          int init_codes, int last_codes) {
+                          const ConditionSplit& split) {
   switch (condition_shape(task)) {
     case TaskKind::T2M:
       return true;
@@ -27,10 +27,10 @@ bool reproduces_condition(TaskKind task, const std::vector<int64_t>& answer, con
     case TaskKind::Last:
       return ends_with(answer, condition.data(), condition.size());
     case TaskKind::Key:
-      return condition_windows(TaskKind::Key, answer, condition).size() == condition.size();
+      return key_windows(answer, condition).size() == condition.size();
     case TaskKind::Inbetween: {
-      const size_t first = std::min(condition.size(), size_t(init_codes));
-      const size_t last = std::min(condition.size() - first, size_t(last_codes));
+      const size_t first = std::min(condition.size(), size_t(split.init_codes));
+      const size_t last = std::min(condition.size() - first, size_t(split.last_codes));
       return starts_with(answer, condition.data(), first) &&
              ends_with(answer, condition.data() + condition.size() - last, last);
     }

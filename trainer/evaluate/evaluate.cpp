@@ -260,6 +260,7 @@ void score_caption_repeat(const EvaluationInputs& in, const std::vector<Answer>&
 
 EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source, const EvaluateOptions& o,
                                 const InstructOptions& instruct, const EvaluateResume& resume) {
+  const ConditionSplit split = condition_split(instruct);
   std::vector<TaskKind> tasks;  // the pose tasks
   bool caption_task = false;
   for (const auto& t : o.tasks) {
@@ -340,20 +341,20 @@ EvaluateReport evaluate_answers(const EvaluationInputs& in, AnswerSource& source
           rest_t[k].push_back(continuation_pose_error(text_seq, gt, given).recon);
           rest_f[k].push_back(continuation_pose_error(fl, gt, given).recon);
         }
-        const bool ok = reproduces_condition(tasks[k], a.codes, p.prompt.condition, instruct.init_codes,
-                                             instruct.last_codes);
+        const bool ok = reproduces_condition(tasks[k], a.codes, p.prompt.condition, split);
         hit[k].push_back(ok ? 1.0 : 0.0);
         acc[k].failures += !a.parsed;
         acc[k].failures_text += !answers[i * stride].parsed;
         if (rep == 0 && int64_t(i) < o.report_samples) {
-          SampleAnswer s{task_name(tasks[k]), p.prompt.text, p.prompt.condition, a.codes, items[i].codes, ok, a.parsed, {}};
+          SampleAnswer s{task_name(tasks[k]), p.prompt.text, p.prompt.condition, a.codes, items[i].codes, ok, a.parsed,
+                         condition_windows(tasks[k], a.codes, p.prompt.condition, split), {}};
           const int64_t codes = int64_t(items[i].codes.size());
           const int d = codes > 0 ? int(items[i].frames / codes) : 4;
           s.figures.push_back(report_figure("ground truth", items[i].raw, items[i].frames, dim,
                                             frames_of_windows(p.condition_positions, d)));
           const std::vector<int64_t> shown = codes_or_fallback(a, in.max_codes);
           s.figures.push_back(report_figure("with the condition", g.raw, g.frames, dim,
-                                            condition_frames(tasks[k], shown, p.prompt.condition, d)));
+                                            condition_frames(tasks[k], shown, p.prompt.condition, split, d)));
           s.figures.push_back(report_figure("text-only", text.raw, text.frames, dim, {}));
           report.samples.push_back(std::move(s));
         }

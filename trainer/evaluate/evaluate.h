@@ -96,6 +96,7 @@ struct SampleAnswer {
   std::vector<int64_t> condition, answer, truth;
   bool reproduced = false;
   bool parsed = true;
+  std::vector<int64_t> condition_windows;  // the answer's windows that show the condition
   // For report.html: the ground truth (its condition frames marked), the answer with the
   // condition, and the text-only answer to the same caption.
   std::vector<ReportFigure> figures;

@@ -252,7 +252,7 @@ HtmlReport report_page(const EvaluateReport& r, const ReportPageInputs& page) {
     rs.codes = s.answer;
     rs.condition = s.condition;
     rs.condition_code.assign(s.answer.size(), false);
-    for (int64_t w : condition_windows(parse_task(s.task), s.answer, s.condition)) rs.condition_code[size_t(w)] = true;
+    for (int64_t w : s.condition_windows) rs.condition_code[size_t(w)] = true;
     rs.figures = s.figures;
     h.samples.push_back(std::move(rs));
   }

@@ -13,6 +13,7 @@
 
 #include "dataprep/h5/instructions_file.h"
 #include "dataprep/instruct/answer_layout.h"
+#include "dataprep/instruct/conditions.h"
 #include "trainer/generate/generate_options.h"
 #include "trainer/llama/lora_options.h"
 #include "trainer/llama/model_options.h"
@@ -42,6 +43,7 @@ struct GenerateJob {
   // How each task's answers list their codes (instruct.reversed_tasks, key_answer): the
   // parser turns them back into time order before anything else sees them.
   AnswerLayouts layouts;
+  ConditionSplit split;             // instruct.init_codes / last_codes (in-betweening's marks)
   uint64_t seed = 1234;
   std::string device = "cpu";
   std::string output_dir;

@@ -13,7 +13,7 @@ KeyCandidateScore score_key_candidate(const std::vector<int64_t>& codes, bool pa
   KeyCandidateScore s;
   s.parsed = parsed;
   if (codes.empty()) return s;
-  const std::vector<int64_t> places = condition_windows(TaskKind::Key, codes, keys);
+  const std::vector<int64_t> places = key_windows(codes, keys);
   s.keys_placed = places.size();
   if (places.empty()) return s;
   const std::vector<double> d = decoder.round_trip_distance(codes);

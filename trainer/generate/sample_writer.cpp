@@ -13,12 +13,19 @@
 
 namespace mg {
 
-std::vector<int64_t> condition_frames(const SampleResult& r, int d) {
-  return condition_frames(r.prompt.task, r.codes, r.prompt.condition, d);
+std::vector<int64_t> condition_frames(const SampleResult& r, const ConditionSplit& split, int d) {
+  return condition_frames(r.prompt.task, r.codes, r.prompt.condition, split, d);
+}
+
+std::vector<int64_t> key_windows(const std::vector<int64_t>& codes, const std::vector<int64_t>& keys) {
+  std::vector<int64_t> out;
+  for (size_t w = 0, k = 0; w < codes.size() && k < keys.size(); ++w)
+    if (codes[w] == keys[k]) out.push_back(int64_t(w)), ++k;
+  return out;
 }
 
 std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>& codes,
-                                       const std::vector<int64_t>& condition) {
+                                       const std::vector<int64_t>& condition, const ConditionSplit& split) {
   std::vector<int64_t> out;
   const int64_t windows = int64_t(codes.size());
   const int64_t n = int64_t(condition.size());
@@ -31,13 +38,16 @@ std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>
     case TaskKind::Last:
       for (int64_t w = std::max<int64_t>(0, windows - n); w < windows; ++w) out.push_back(w);
       break;
-    case TaskKind::Inbetween:
-      if (windows > 0) out.push_back(0);
-      if (windows > 1) out.push_back(windows - 1);
+    case TaskKind::Inbetween: {
+      // The condition lists the first codes, then the last (reproduces_condition's split).
+      const int64_t first = std::min<int64_t>(n, split.init_codes);
+      const int64_t last = std::min<int64_t>(n - first, split.last_codes);
+      for (int64_t w = 0; w < std::min(first, windows); ++w) out.push_back(w);
+      for (int64_t w = std::max(windows - last, std::min(first, windows)); w < windows; ++w) out.push_back(w);
       break;
+    }
     case TaskKind::Key:
-      for (int64_t w = 0, k = 0; w < windows && k < n; ++w)
-        if (codes[size_t(w)] == condition[size_t(k)]) out.push_back(w), ++k;
+      out = key_windows(codes, condition);
       break;
     default:
       throw internal_error(std::string("condition_windows: no shape for task ") + task_name(task));
@@ -46,8 +56,8 @@ std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>
 }
 
 std::vector<int64_t> condition_frames(TaskKind task, const std::vector<int64_t>& codes,
-                                      const std::vector<int64_t>& condition, int d) {
-  return frames_of_windows(condition_windows(task, codes, condition), d);
+                                      const std::vector<int64_t>& condition, const ConditionSplit& split, int d) {
+  return frames_of_windows(condition_windows(task, codes, condition, split), d);
 }
 
 std::string write_sample(const GenerateJob& job, const SampleResult& r) {
@@ -55,7 +65,7 @@ std::string write_sample(const GenerateJob& job, const SampleResult& r) {
   make_dirs(dir);
   const Skeleton& sk = skeleton_by_name(job.skeleton);
   const int64_t frames = r.joints.empty() ? 0 : int64_t(r.joints.size()) / (sk.joints * 3);
-  const auto highlight = condition_frames(r, job.vqvae.downsample());
+  const auto highlight = condition_frames(r, job.split, job.vqvae.downsample());
   if (!r.codes.empty()) {
     write_npy_i64(dir + "/codes.npy", r.codes.data(), {int64_t(r.codes.size())});
     write_npy_f32(dir + "/features.npy", r.features.data(), {frames, sk.feature_dim});

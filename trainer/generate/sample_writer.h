@@ -18,15 +18,19 @@ Json sample_index_entry(const SampleResult& r);
 void write_sample_index(const std::string& output_dir, const std::vector<Json>& entries);
 
 // Windows (code positions) of a generated motion, codes in time order, that show the
-// pose condition: the first / last ones for init / last / inbetween (predict as init,
-// inbetween_notext as inbetween), and for key the windows where the answer holds the key
-// codes in order (the first such match; keys it does not reach are not marked); none
-// for t2m and m2t (whose condition is the whole motion).
+// pose condition, ascending: the first / last as many as the condition has for init /
+// last (predict as init), the first and the last of `split` for inbetween (and
+// inbetween_notext), key_windows for key; none for t2m and m2t (whose condition is the
+// whole motion).
 std::vector<int64_t> condition_windows(TaskKind task, const std::vector<int64_t>& codes,
-                                       const std::vector<int64_t>& condition);
-// The frames of those windows, `downsample` frames each.
+                                       const std::vector<int64_t>& condition, const ConditionSplit& split);
+// The windows where `codes` hold the `keys` in order (the first such match, greedy; keys
+// it does not reach are not marked).
+std::vector<int64_t> key_windows(const std::vector<int64_t>& codes, const std::vector<int64_t>& keys);
+// The frames of condition_windows, `downsample` frames each.
 std::vector<int64_t> condition_frames(TaskKind task, const std::vector<int64_t>& codes,
-                                      const std::vector<int64_t>& condition, int downsample);
+                                      const std::vector<int64_t>& condition, const ConditionSplit& split,
+                                      int downsample);
 // The frames of code windows, `downsample` frames each, in the windows' order.
 template <typename Index>
 std::vector<int64_t> frames_of_windows(const std::vector<Index>& windows, int downsample) {
@@ -35,6 +39,6 @@ std::vector<int64_t> frames_of_windows(const std::vector<Index>& windows, int do
     for (int u = 0; u < downsample; ++u) frames.push_back(int64_t(w) * downsample + u);
   return frames;
 }
-std::vector<int64_t> condition_frames(const SampleResult& r, int downsample);
+std::vector<int64_t> condition_frames(const SampleResult& r, const ConditionSplit& split, int downsample);
 
 }  // namespace mg
