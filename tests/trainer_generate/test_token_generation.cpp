@@ -41,6 +41,16 @@ class TokenGeneration : public ::testing::Test {
     lm_.model->eval();
   }
 
+  // Plain sampling at temperature 1 (no top-k), at most 24 tokens, EOS ends an answer:
+  // under a grammar of 1 to 6 codes the answers differ in length.
+  TokenGenerationOptions plain_sampling() const {
+    TokenGenerationOptions opt;
+    opt.sampling = {1.0, 0, 1.0};
+    opt.max_new_tokens = 24;
+    opt.eos_id = tok_->eos_id();
+    return opt;
+  }
+
   // BOS + the Alpaca prompt of a caption: lengths differ with the caption and task.
   std::vector<std::vector<int64_t>> prompts() const {
     const std::vector<std::pair<TaskKind, std::string>> spec = {
@@ -132,10 +142,7 @@ TEST_F(TokenGeneration, ContinuousBatchingGivesEachPromptItsOwnAnswerInFewerStep
     seeds.push_back(uint64_t(1000 + 7 * k));
   }
   CodeGrammar grammar(*tok_, test::kTinyCodebook, 6);
-  TokenGenerationOptions opt;
-  opt.sampling = {1.0, 0, 1.0};
-  opt.max_new_tokens = 24;
-  opt.eos_id = tok_->eos_id();
+  TokenGenerationOptions opt = plain_sampling();
   std::vector<GeneratedTokens> alone;
   std::set<size_t> lengths;
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -193,10 +200,7 @@ TEST_F(TokenGeneration, APromptRepeatedInARowIsPrefilledOnceAndAnsweredAsAlone) 
     seeds.push_back(uint64_t(500 + 3 * k));
   }
   CodeGrammar grammar(*tok_, test::kTinyCodebook, 6);
-  TokenGenerationOptions opt;
-  opt.sampling = {1.0, 0, 1.0};
-  opt.max_new_tokens = 24;
-  opt.eos_id = tok_->eos_id();
+  TokenGenerationOptions opt = plain_sampling();
   opt.slots = 3;
   GenerationStats stats;
   const auto batched = generate_tokens(*lm_.model, rows, seeds, opt, &grammar, &stats);

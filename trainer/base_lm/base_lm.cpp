@@ -48,26 +48,24 @@ BaseLmReport create(const std::string& dir, const BaseLmInputs& inputs, const Ba
                                         3 * c.hidden_size * c.intermediate_size + 2 * c.hidden_size) +
                  c.hidden_size;
   if (o.pretrain_steps == 0) {
-    if (comm.is_root()) {
-      make_dirs(dir);
-      write_random_llama(dir, c, seed, DType::F32);
-      write_file_atomically(dir + "/tokenizer.model", read_file(inputs.tokenizer));
-    }
-    return r;
+    if (!comm.is_root()) return r;
+    make_dirs(dir);
+    write_random_llama(dir, c, seed, DType::F32);
+  } else {
+    // Every rank trains the same model; rank 0 alone measures it and writes the folder.
+    const PretrainCorpus corpus(read_motions_index(inputs.motions), read_codes(inputs.codes), inputs.codes, seed,
+                                o.pretrain_copy_share, inputs.runs);
+    LlamaModel model(c, llama_training_init(c, seed), torch::kFloat32, "initialised base");
+    const PretrainReport p = pretrain_base(model, corpus, tok, o, comm);
+    r.pretrain_loss = p.last_loss;
+    if (!comm.is_root()) return r;
+    r.copy_accuracy = copy_accuracy(model, corpus, tok, 32);
+    spdlog::info("base-lm: pretrained {} steps on {} rank{} in {:.0f} s, loss {:.3f} -> {:.3f}; copies {:.1f}% of "
+                 "held-out random codes (teacher-forced)", p.steps, comm.size(), comm.size() > 1 ? "s" : "", p.seconds,
+                 p.first_loss, p.last_loss, 100 * r.copy_accuracy);
+    make_dirs(dir);
+    save_merged(dir, model, MergedLayout{});
   }
-  // Every rank trains the same model; rank 0 alone measures it and writes the folder.
-  const PretrainCorpus corpus(read_motions_index(inputs.motions), read_codes(inputs.codes), inputs.codes, seed,
-                              o.pretrain_copy_share, inputs.runs);
-  LlamaModel model(c, llama_training_init(c, seed), torch::kFloat32, "initialised base");
-  const PretrainReport p = pretrain_base(model, corpus, tok, o, comm);
-  r.pretrain_loss = p.last_loss;
-  if (!comm.is_root()) return r;
-  r.copy_accuracy = copy_accuracy(model, corpus, tok, 32);
-  spdlog::info("base-lm: pretrained {} steps on {} rank{} in {:.0f} s, loss {:.3f} -> {:.3f}; copies {:.1f}% of "
-               "held-out random codes (teacher-forced)", p.steps, comm.size(), comm.size() > 1 ? "s" : "", p.seconds,
-               p.first_loss, p.last_loss, 100 * r.copy_accuracy);
-  make_dirs(dir);
-  save_merged(dir, model, MergedLayout{});
   write_file_atomically(dir + "/tokenizer.model", read_file(inputs.tokenizer));
   return r;
 }
