@@ -29,6 +29,10 @@ set(MOTIONGPT_FIXTURES "${CMAKE_SOURCE_DIR}/../shared/fixtures" CACHE PATH
 
 find_package(Threads REQUIRED)
 find_package(Torch REQUIRED)
+# libtorch's at::parallel_for is a header template whose OpenMP loop is compiled in the
+# caller's translation unit: without -fopenmp our own kernels' loops run on one thread
+# (docs/architecture.md#cpu-runtime). Debian's libtorch uses GCC's libgomp, as this does.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 if(NOT MOTIONGPT_GPU_CHECK_ONLY)
   find_package(MPI REQUIRED COMPONENTS C)
   find_package(HDF5 REQUIRED COMPONENTS C)
@@ -73,11 +77,12 @@ target_compile_options(mg_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter
 # libtorch: every TU that includes <torch/torch.h> is slow to compile (figure: bench/README.md),
 # so they share one precompiled header. Components that use torch call mg_use_torch(<target>).
 add_library(mg_torch_pch STATIC ${CMAKE_SOURCE_DIR}/trainer/torch_pch.cpp)
-target_link_libraries(mg_torch_pch PUBLIC ${TORCH_LIBRARIES})
+target_link_libraries(mg_torch_pch PUBLIC ${TORCH_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(mg_torch_pch PUBLIC ${TORCH_CXX_FLAGS_LIST})
 target_precompile_headers(mg_torch_pch PRIVATE <torch/torch.h>)
 function(mg_use_torch target)
-  target_link_libraries(${target} PUBLIC ${TORCH_LIBRARIES})
+  # OpenMP as for the header: the precompiled <torch/torch.h> must see the same _OPENMP.
+  target_link_libraries(${target} PUBLIC ${TORCH_LIBRARIES} OpenMP::OpenMP_CXX)
   target_precompile_headers(${target} REUSE_FROM mg_torch_pch)
   # An executable's sources default to -fPIE, with which gcc refuses the -fPIC header:
   # compile them -fPIC like it (a PIE links from PIC objects).

@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
               ph_wino[0], ph_wino[1], ph_wino[2], ph_direct[0], ph_direct[1], ph_direct[2]);
   std::printf("conv GFLOP per training step: direct %.1f (k3 layers %.1f), Winograd %.1f (%.2fx fewer)\n",
               fl.direct / 1e9, fl.k3_direct / 1e9, fl.winograd / 1e9, fl.direct / fl.winograd);
-  std::printf("conv_algorithm auto on this CPU: %s (the per-CPU kernel choice vqvae_winograd/1, cached in %s)\n",
+  std::printf("conv_algorithm auto on this CPU: %s (the per-CPU kernel choice vqvae_winograd/2, cached in %s)\n",
               mg::winograd_training_pays() ? "winograd" : "direct", mg::kernel_cache_path().c_str());
   return 0;
 }

@@ -1,11 +1,14 @@
-// The process runtime: the caching CPU allocator under libtorch, and the launcher's
+// The process runtime: the caching CPU allocator under libtorch, the launcher's
 // defaults: the OpenMP wait policy (checked through libgomp's own report) and flushed
-// subnormal floats.
+// subnormal floats, and the build rule that our own at::parallel_for loops run in parallel.
+#include <ATen/Parallel.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
+#include <set>
 #include <thread>
 
 #if defined(__SSE__) || defined(__x86_64__)
@@ -87,6 +90,24 @@ TEST_F(CachingTest, ThreadsAllocateAndFreeConcurrently) {
     });
   for (auto& th : threads) th.join();
   EXPECT_EQ(cpu_cache_stats().live_bytes, live0) << "every block handed out came back";
+}
+
+// at::parallel_for's OpenMP loop is compiled where it is called: a target built without
+// -fopenmp (mg_use_torch adds it) runs every chunk on the calling thread.
+TEST(IntraOpParallelism, OurParallelForLoopsUseTheIntraOpThreads) {
+  const int saved = at::get_num_threads();
+  at::set_num_threads(2);
+  std::mutex mu;
+  std::set<std::thread::id> threads;
+  int64_t covered = 0;
+  at::parallel_for(0, 64, 1, [&](int64_t b, int64_t e) {
+    std::lock_guard<std::mutex> lock(mu);
+    threads.insert(std::this_thread::get_id());
+    covered += e - b;
+  });
+  at::set_num_threads(saved);
+  EXPECT_EQ(covered, 64);
+  EXPECT_EQ(threads.size(), 2u);
 }
 
 // libgomp reads OMP_WAIT_POLICY when it is loaded; OMP_DISPLAY_ENV=VERBOSE makes it print

@@ -1,4 +1,4 @@
-// vqvae.train.conv_algorithm: auto: the per-CPU kernel choice "vqvae_winograd/1" picks
+// vqvae.train.conv_algorithm: auto: the per-CPU kernel choice "vqvae_winograd/2" picks
 // the k3 convolutions' path, honours MOTIONGPT_KERNELS, draws no random numbers, and the
 // path a run started with is recorded in its checkpoints and kept on resume, whatever the
 // choice is then.
@@ -133,7 +133,7 @@ TEST_F(VqvaeConvChoice, MeasuringDrawsNoRandomNumbersAndCaches) {
   const bool fast = winograd_training_pays();
   EXPECT_TRUE(torch::equal(torch::randn({8}), want));
   const Json cache = Json::parse(test::read_bytes(tmp_ / "kernels.json"));
-  const Json& entry = cache.at(cpu_model_name()).at(kernel_choice_key("vqvae_winograd/1"));
+  const Json& entry = cache.at(cpu_model_name()).at(kernel_choice_key("vqvae_winograd/2"));
   EXPECT_EQ(entry.at("fast").as_bool(), fast);
   EXPECT_GT(entry.at("portable_s").as_double(), 0.0);
   EXPECT_GT(entry.at("fast_s").as_double(), 0.0);

@@ -79,7 +79,7 @@ void decode_gemv(const float* x, int64_t M, int64_t K, const float* W, int64_t N
 }
 
 bool decode_gemv_pays() {
-  static const bool pays = use_fast_kernel("decode_gemv/1", [] {
+  static const bool pays = use_fast_kernel("decode_gemv/2", [] {
     torch::NoGradGuard no_grad;
     const int64_t K = 2048, N = 2048;
     // Constant operands: the time does not depend on the values, and drawing them would

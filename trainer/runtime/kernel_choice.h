@@ -23,10 +23,10 @@ constexpr double kFastKernelMargin = 0.95;
 // "the per-CPU kernel choice for <CPU>, cache <file>".
 std::string kernel_choice_basis();
 
-// The cache's name of `op` at the process's thread count: "decode_gemv/1@2t".
+// The cache's name of `op` at the process's thread count: "decode_gemv/2@2t".
 std::string kernel_choice_key(const std::string& op);
 
-// Whether operation `op` (a name with a version, e.g. "decode_gemv/1": bump it when a
+// Whether operation `op` (a name with a version, e.g. "decode_gemv/2": bump it when a
 // path changes) takes its fast path on this CPU at the process's thread count. `measure` runs only when neither the
 // override nor the cache decides; the verdict is remembered for the process. A cache
 // that cannot be read or parsed is logged (naming the file) and rewritten.

@@ -258,7 +258,24 @@ void batched_mm(torch::Tensor& out, const torch::Tensor& lhs, const torch::Tenso
   at::bmm_out(out, lhs, rhs);
 }
 
-constexpr int64_t kGrain = 16;  // rows per parallel chunk (a row is T_in..alpha*tiles values)
+// The transforms below work one channel at a time over all N samples: a sample alone has
+// fewer tiles than a vector has lanes at the VQ-VAE's lengths (8 at 32 frames), so its
+// transform would run in the scalar tail; the batch's N * tiles columns of one channel are
+// contiguous in V and M and vectorise fully. Every element still goes through the same
+// operations in the same order, so the grouping does not change a bit.
+constexpr int64_t kChannelGrain = 2;  // channels per parallel chunk (one channel is N rows)
+
+// Where tile output / tile input `e` = i*nt + j of one sample lies in a buffer holding
+// all samples' tiles ([i][s*nt + j], `cols` = N*nt wide): i*cols + j, plus s*nt. Entries
+// equal to `none` (a plan's "no tile" marker) map to `zero`, the start of a zero region
+// `cols` long, so that adding s*nt still lands on a zero.
+std::vector<int64_t> batch_index(const std::vector<int32_t>& e, int64_t nt, int64_t cols, int64_t none,
+                                 int64_t zero) {
+  std::vector<int64_t> out(e.size());
+  for (size_t q = 0; q < e.size(); ++q)
+    out[q] = e[q] == none ? zero : int64_t(e[q]) / nt * cols + int64_t(e[q]) % nt;
+  return out;
+}
 
 // U[a][o][c] = sum_r G[a][r] w[o][c][r].
 template <typename S, typename W>
@@ -294,23 +311,24 @@ void weight_grad(const S* du, S* dw, int64_t cout, int64_t cin) {
   });
 }
 
-// V[a][c][n*nt + j] = (B^T x_tile(n, c, j))[a]; rows ordered (c, n) so V is written in
-// runs of consecutive columns.
+// V[a][c][n*nt + j] = (B^T x_tile(n, c, j))[a].
 template <typename S, typename W>
 void input_transform(const Plan& p, const S* x, S* v, int64_t n, int64_t cin) {
-  const int64_t nt = p.nt, cols = n * nt, ng = p.alpha * nt, t_in = p.t_in;
-  at::parallel_for(0, cin * n, kGrain, [&](int64_t b, int64_t e) {
-    std::vector<S> g(static_cast<size_t>(ng)), xp(static_cast<size_t>(t_in + 1));
+  const int64_t nt = p.nt, cols = n * nt, t_in = p.t_in;
+  at::parallel_for(0, cin, kChannelGrain, [&](int64_t b, int64_t e) {
+    std::vector<S> g(static_cast<size_t>(p.alpha * cols)), xp(static_cast<size_t>(t_in + 1));
     S* gp = g.data();
     S* xpp = xp.data();
     const int32_t* idx = p.in_idx.data();
     with_isa([&]() __attribute__((always_inline)) {
       xpp[t_in] = S(0);
-      for (int64_t r = b; r < e; ++r) {
-        const int64_t c = r / n, s = r % n;
-        std::memcpy(xpp, x + (s * cin + c) * t_in, size_t(t_in) * sizeof(S));
-        for (int64_t i = 0; i < ng; ++i) gp[i] = xpp[idx[i]];
-        mat_apply<Mat<W::BT, false>>(gp, nt, v + c * cols + s * nt, cin * cols, nt);
+      for (int64_t c = b; c < e; ++c) {
+        for (int64_t s = 0; s < n; ++s) {
+          std::memcpy(xpp, x + (s * cin + c) * t_in, size_t(t_in) * sizeof(S));
+          for (int k = 0; k < p.alpha; ++k)
+            for (int64_t j = 0; j < nt; ++j) gp[k * cols + s * nt + j] = xpp[idx[k * nt + j]];
+        }
+        mat_apply<Mat<W::BT, false>>(gp, cols, v + c * cols, cin * cols, cols);
       }
     });
   });
@@ -320,17 +338,20 @@ void input_transform(const Plan& p, const S* x, S* v, int64_t n, int64_t cin) {
 template <typename S, typename W>
 void output_transform(const Plan& p, const S* mm, const S* bias, S* y, int64_t n, int64_t cout) {
   const int64_t nt = p.nt, cols = n * nt, t = p.t;
-  at::parallel_for(0, cout * n, kGrain, [&](int64_t b, int64_t e) {
-    std::vector<S> h(static_cast<size_t>(p.m * nt));
+  const std::vector<int64_t> src = batch_index(p.out_src, nt, cols, /*none: every t has a tile*/ -1, 0);
+  at::parallel_for(0, cout, kChannelGrain, [&](int64_t b, int64_t e) {
+    std::vector<S> h(static_cast<size_t>(p.m * cols));
     S* hp = h.data();
-    const int32_t* src = p.out_src.data();
+    const int64_t* srcp = src.data();
     with_isa([&]() __attribute__((always_inline)) {
-      for (int64_t r = b; r < e; ++r) {
-        const int64_t o = r / n, s = r % n;
-        mat_apply<Mat<W::AT, false>>(mm + o * cols + s * nt, cout * cols, hp, nt, nt);
-        S* yr = y + (s * cout + o) * t;
+      for (int64_t o = b; o < e; ++o) {
+        mat_apply<Mat<W::AT, false>>(mm + o * cols, cout * cols, hp, cols, cols);
         const S bo = bias ? bias[o] : S(0);
-        for (int64_t i = 0; i < t; ++i) yr[i] = hp[src[i]] + bo;
+        for (int64_t s = 0; s < n; ++s) {
+          S* yr = y + (s * cout + o) * t;
+          const S* hs = hp + s * nt;
+          for (int64_t i = 0; i < t; ++i) yr[i] = hs[srcp[i]] + bo;
+        }
       }
     });
   });
@@ -339,27 +360,29 @@ void output_transform(const Plan& p, const S* mm, const S* bias, S* y, int64_t n
 // dM[a][o][n*nt + j] = (A dY_tile)[a]; row sums of dY into rowsum[n*cout + o] (for db).
 template <typename S, typename W>
 void output_grad(const Plan& p, const S* dy, S* dm, S* rowsum, int64_t n, int64_t cout) {
-  const int64_t nt = p.nt, cols = n * nt, t = p.t, nh = p.m * nt;
-  at::parallel_for(0, cout * n, kGrain, [&](int64_t b, int64_t e) {
-    std::vector<S> h(static_cast<size_t>(nh)), dyp(static_cast<size_t>(t + 1));
+  const int64_t nt = p.nt, cols = n * nt, t = p.t;
+  at::parallel_for(0, cout, kChannelGrain, [&](int64_t b, int64_t e) {
+    std::vector<S> h(static_cast<size_t>(p.m * cols)), dyp(static_cast<size_t>(t + 1));
     S* hp = h.data();
     S* dypp = dyp.data();
     const int32_t* idx = p.out_idx.data();
     with_isa([&]() __attribute__((always_inline)) {
       dypp[t] = S(0);
-      for (int64_t r = b; r < e; ++r) {
-        const int64_t o = r / n, s = r % n;
-        const S* dyr = dy + (s * cout + o) * t;
-        if (dm) {
-          std::memcpy(dypp, dyr, size_t(t) * sizeof(S));
-          for (int64_t i = 0; i < nh; ++i) hp[i] = dypp[idx[i]];
-          mat_apply<Mat<W::AT, true>>(hp, nt, dm + o * cols + s * nt, cout * cols, nt);
+      for (int64_t o = b; o < e; ++o) {
+        for (int64_t s = 0; s < n; ++s) {
+          const S* dyr = dy + (s * cout + o) * t;
+          if (dm) {
+            std::memcpy(dypp, dyr, size_t(t) * sizeof(S));
+            for (int i = 0; i < p.m; ++i)
+              for (int64_t j = 0; j < nt; ++j) hp[i * cols + s * nt + j] = dypp[idx[i * nt + j]];
+          }
+          if (rowsum) {
+            S acc = S(0);
+            for (int64_t i = 0; i < t; ++i) acc += dyr[i];
+            rowsum[s * cout + o] = acc;
+          }
         }
-        if (rowsum) {
-          S acc = S(0);
-          for (int64_t i = 0; i < t; ++i) acc += dyr[i];
-          rowsum[s * cout + o] = acc;
-        }
+        if (dm) mat_apply<Mat<W::AT, true>>(hp, cols, dm + o * cols, cout * cols, cols);
       }
     });
   });
@@ -369,21 +392,23 @@ void output_grad(const Plan& p, const S* dy, S* dm, S* rowsum, int64_t n, int64_
 // fixed order.
 template <typename S, typename W>
 void input_grad(const Plan& p, const S* dv, S* dx, int64_t n, int64_t cin) {
-  const int64_t nt = p.nt, cols = n * nt, t_in = p.t_in, ng = p.alpha * nt;
-  at::parallel_for(0, cin * n, kGrain, [&](int64_t b, int64_t e) {
-    std::vector<S> g(static_cast<size_t>(ng + 1));
+  const int64_t nt = p.nt, cols = n * nt, t_in = p.t_in, ng = p.alpha * cols;
+  const std::vector<int64_t> src = batch_index(p.dx_src, nt, cols, p.alpha * nt, ng);
+  at::parallel_for(0, cin, kChannelGrain, [&](int64_t b, int64_t e) {
+    std::vector<S> g(static_cast<size_t>(ng + cols), S(0));  // the last `cols` stay zero
     S* gp = g.data();
-    const int32_t* src = p.dx_src.data();
+    const int64_t* srcp = src.data();
     const int fan = p.fan;
     with_isa([&]() __attribute__((always_inline)) {
-      gp[ng] = S(0);
-      for (int64_t r = b; r < e; ++r) {
-        const int64_t c = r / n, s = r % n;
-        mat_apply<Mat<W::BT, true>>(dv + c * cols + s * nt, cin * cols, gp, nt, nt);
-        S* dxr = dx + (s * cin + c) * t_in;
-        for (int64_t u = 0; u < t_in; ++u) dxr[u] = gp[src[u]];
-        for (int q = 1; q < fan; ++q)
-          for (int64_t u = 0; u < t_in; ++u) dxr[u] += gp[src[q * t_in + u]];
+      for (int64_t c = b; c < e; ++c) {
+        mat_apply<Mat<W::BT, true>>(dv + c * cols, cin * cols, gp, cols, cols);
+        for (int64_t s = 0; s < n; ++s) {
+          S* dxr = dx + (s * cin + c) * t_in;
+          const S* gs = gp + s * nt;
+          for (int64_t u = 0; u < t_in; ++u) dxr[u] = gs[srcp[u]];
+          for (int q = 1; q < fan; ++q)
+            for (int64_t u = 0; u < t_in; ++u) dxr[u] += gs[srcp[q * t_in + u]];
+        }
       }
     });
   });
@@ -517,7 +542,7 @@ torch::Tensor winograd_conv1d(const torch::Tensor& x, const torch::Tensor& weigh
 }
 
 bool winograd_training_pays() {
-  return use_fast_kernel("vqvae_winograd/1", [] {
+  return use_fast_kernel("vqvae_winograd/2", [] {
     torch::AutoGradMode grad(true);
     // The paper VQ-VAE's first residual stack (width 512, dilations 9, 3, 1, a 64-frame
     // window at half rate) at its training batch of 32, whatever the model trained: the

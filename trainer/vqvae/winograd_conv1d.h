@@ -23,8 +23,10 @@
 // F(4,3) 6 vs 12 (2x fewer FLOPs), F(2,3) 4 vs 6 (1.5x). Backward is the transpose of
 // every linear step: dM = A dY, dV[a] = U[a]^T dM[a], dU[a] = dM[a] V[a]^T,
 // dx = B dV (overlapping tiles summed in a fixed order: deterministic, no atomics),
-// dw = G^T dU, db = sum dY. The transforms are single-pass loops over (sample, channel)
-// rows of the channels-first (N, C, T) tensors, vectorised over tiles.
+// dw = G^T dU, db = sum dY. The transforms are single-pass loops over the channels of
+// the channels-first (N, C, T) tensors, each vectorised over all N samples' tiles of
+// that channel (one sample's tiles are fewer than a vector's lanes at 16-32 frames),
+// parallel over channels on the intra-op threads.
 //
 // Tile waste: outputs past a phase's end are computed and dropped, so a phase of length
 // T_p costs ceil(T_p/m)*(m+2). For short, strongly dilated inputs (T=16, d=9: phases of
@@ -63,7 +65,7 @@ int64_t conv1d_k3_direct_macs(int64_t t);
 int64_t conv1d_k3_winograd_macs(int64_t t, int64_t dilation, int m);
 
 // Whether training through winograd_conv1d beats torch::conv1d on this CPU: the
-// per-CPU kernel choice "vqvae_winograd/1" (trainer/runtime/kernel_choice.h), timed on
+// per-CPU kernel choice "vqvae_winograd/2" (trainer/runtime/kernel_choice.h), timed on
 // one forward + backward of a paper-size residual stack and cached per CPU model. The
 // two paths round differently, so a run must keep the path it started with.
 bool winograd_training_pays();
