@@ -104,6 +104,50 @@ TEST(AdamW, MatchesTorchOptimAdamW) {
   EXPECT_TRUE(torch::allclose(w, ref_w, 1e-6, 1e-7));
 }
 
+// The one-pass update against torch.optim.AdamW's five ops written out here, bit for bit:
+// vector bodies and scalar tails of every width, several parallel chunks, with and without
+// weight decay, over several steps (so the moments must be equal too).
+TEST(AdamW, TheFusedUpdateGivesTheTorchOpsBits) {
+#if defined(__x86_64__)
+  // torch's CPU kernels on every x86 level with FMA fuse add_'s and addcmul_'s products.
+  if (__builtin_cpu_supports("fma")) {
+    EXPECT_TRUE(AdamW::fused_on_this_cpu());
+  }
+#endif
+  const AdamWOptions o{0.9, 0.95, 1e-8, 0.0};
+  for (double wd : {0.0, 0.01}) {
+    for (int64_t n : {1, 7, 15, 16, 17, 33, 100, 4097, 70000, 100003}) {
+      torch::manual_seed(uint64_t(n));
+      torch::Tensor p = torch::randn({n}).requires_grad_();
+      torch::Tensor ref = p.detach().clone(), m = torch::zeros({n}), v = torch::zeros({n});
+      AdamW adam({{"p", p}}, {o.beta1, o.beta2, o.eps, wd});
+      int t = 0;
+      for (double lr : {1e-3, 4e-3, 2e-3}) {
+        const torch::Tensor g = torch::randn({n}) * 0.05;
+        p.mutable_grad() = g.clone();
+        adam.step(lr);
+        ++t;
+        const double bc1 = 1 - std::pow(o.beta1, t), bc2 = 1 - std::pow(o.beta2, t);
+        ref.mul_(1 - lr * wd);
+        m.mul_(o.beta1).add_(g, 1 - o.beta1);
+        v.mul_(o.beta2).addcmul_(g, g, 1 - o.beta2);
+        ref.addcdiv_(m, (v.sqrt() / std::sqrt(bc2)).add_(o.eps), -lr / bc1);
+        ASSERT_TRUE(torch::equal(p.detach(), ref)) << "n " << n << " wd " << wd << " step " << t;
+      }
+    }
+  }
+  // A parameter the loop cannot take (not contiguous) goes through the torch ops.
+  torch::Tensor base = torch::randn({6, 5});
+  torch::Tensor q = base.t().requires_grad_(), ref = base.t().clone();
+  AdamW adam({{"q", q}}, o);
+  const torch::Tensor g = torch::randn({5, 6});
+  q.mutable_grad() = g.clone();
+  adam.step(1e-2);
+  torch::Tensor m = g * (1 - o.beta1), v = g * g * (1 - o.beta2);
+  ref.addcdiv_(m, (v.sqrt() / std::sqrt(1 - o.beta2)).add_(o.eps), -1e-2 / (1 - o.beta1));
+  EXPECT_TRUE(torch::allclose(q.detach(), ref, 1e-6, 1e-7));
+}
+
 TEST(AdamW, OneStepByHand) {
   // g = 0.5, lr 0.1, betas (0.9, 0.99): m_hat / (sqrt(v_hat) + eps) = 1, so
   // p = p * (1 - lr * wd) - lr.

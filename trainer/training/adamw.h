@@ -31,6 +31,9 @@ class AdamW {
   void zero_grad();
 
   int64_t steps_taken() const { return t_; }
+  // Whether step() updates contiguous float32 CPU tensors in one pass (fused_adamw.h):
+  // only where that gives the torch ops' bits, checked once per process.
+  static bool fused_on_this_cpu();
   const std::vector<std::pair<std::string, torch::Tensor>>& params() const { return params_; }
 
   // optimizer.safetensors: "exp_avg.<name>" and "exp_avg_sq.<name>" (F32, the parameter's
