@@ -1,5 +1,6 @@
 // The training and decoding kernels against plain libtorch: the chunked head loss
 // (value and gradients) and the small-batch decode GEMV.
+#include <ATen/Parallel.h>
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -80,6 +81,19 @@ TEST(DecodeGemv, MatchesMatmul) {
         torch::Tensor ref = torch::mm(x.to(torch::kFloat64), w.to(torch::kFloat64).t());
         EXPECT_LT(rel_err(y, ref), 1e-5) << M << "x" << K << " by " << N << "x" << K;
       }
+  // Weights large enough to be split over two threads (unevenly), and the same bits as on one.
+  const int saved = at::get_num_threads();
+  for (int64_t M : {int64_t(1), kDecodeGemvMaxRows}) {
+    torch::Tensor x = torch::randn({M, 512}), w = torch::randn({4099, 512});
+    torch::Tensor y1 = torch::empty({M, 4099}), y2 = torch::empty({M, 4099});
+    at::set_num_threads(1);
+    decode_gemv(x.data_ptr<float>(), M, 512, w.data_ptr<float>(), 4099, y1.data_ptr<float>());
+    at::set_num_threads(2);
+    decode_gemv(x.data_ptr<float>(), M, 512, w.data_ptr<float>(), 4099, y2.data_ptr<float>());
+    EXPECT_TRUE(torch::equal(y1, y2)) << M;
+    EXPECT_LT(rel_err(y2, torch::mm(x.to(torch::kFloat64), w.to(torch::kFloat64).t())), 1e-5) << M;
+  }
+  at::set_num_threads(saved);
 }
 
 // frozen_linear takes the GEMV only outside autograd; with a gradient to track it must

@@ -14,9 +14,10 @@
 namespace mg {
 namespace {
 
-// Output columns per parallel task: 64 rows of a 512-wide W = 128 KB, big enough to
-// amortise the task, small enough to balance two threads on a 512-row projection.
-constexpr int64_t kGrain = 64;
+// Weight elements per parallel task (4 MB of float32): waking a second intra-op thread costs
+// about as much as streaming a few MB, so a 512 x 512 projection runs on one thread and the
+// vocabulary head on all of them.
+constexpr int64_t kGrainElements = int64_t(1) << 20;
 
 void rows_portable(const float* x, int64_t M, int64_t K, const float* W, int64_t n0, int64_t n1, int64_t N,
                    float* y) {
@@ -72,7 +73,8 @@ bool has_avx2_fma() {
 
 void decode_gemv(const float* x, int64_t M, int64_t K, const float* W, int64_t N, float* y) {
   const bool avx2 = has_avx2_fma();
-  at::parallel_for(0, N, kGrain, [&](int64_t n0, int64_t n1) {
+  const int64_t grain_rows = std::max<int64_t>(1, kGrainElements / std::max<int64_t>(1, M * K));
+  at::parallel_for(0, N, grain_rows, [&](int64_t n0, int64_t n1) {
     if (avx2) rows_avx2(x, M, K, W, n0, n1, N, y);
     else rows_portable(x, M, K, W, n0, n1, N, y);
   });
