@@ -20,7 +20,7 @@ const std::string& embedded_demo_config() {
 add_library(mg_pipeline STATIC ${config_srcs} ${stage_srcs} ${CMAKE_CURRENT_BINARY_DIR}/embedded_demo.cpp)
 target_include_directories(mg_pipeline PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(mg_pipeline PUBLIC yaml-cpp spdlog::spdlog mg_core mg_dataprep_prepare mg_trainer_vqvae mg_dataprep_instruct mg_trainer_finetune mg_trainer_llama
-                      mg_trainer_base_lm mg_trainer_generate mg_trainer_evaluator mg_trainer_evaluate
+                      mg_trainer_base_lm mg_trainer_generate mg_trainer_evaluator mg_trainer_evaluate mg_launch_defaults
                       PRIVATE mg_warnings)
 
 # `motiongpt` is a small launcher (cli/launcher.cpp) that sets the OpenMP environment and

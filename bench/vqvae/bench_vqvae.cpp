@@ -106,7 +106,7 @@ StepFlops step_flops(const mg::VqvaeModelOptions& o, int feat, int64_t n, int64_
 }  // namespace
 
 int main(int argc, char** argv) {
-  mg::start_runtime(argv);
+  mg::start_runtime(argv, mg::OmpWork::mostly_openmp);  // the OpenMP defaults vqvae-train gets
   std::map<std::string, std::string> a = {{"threads", "2"}, {"steps", "3"}, {"batch", "32"},
                                           {"window", "64"}, {"clips", "20"}, {"clip-len", "196"},
                                           {"device", "cpu"}, {"python", "/usr/bin/python3"}};

@@ -1,8 +1,8 @@
 // `motiongpt`: a launcher without libtorch. It settles what must be settled before
-// libtorch is loaded — the environment libgomp reads when it is loaded and the handling of
-// subnormal floats that the threads created later inherit (trainer/runtime/launch_defaults/
-// says why) — then loads the program proper, libmotiongpt_cli.so (core/install_layout.h
-// says where it is), and runs it.
+// libtorch is loaded — the environment libgomp reads when it is loaded (chosen by the verb
+// it runs) and the handling of subnormal floats that the threads created later inherit
+// (trainer/runtime/launch_defaults/ says why) — then loads the program proper,
+// libmotiongpt_cli.so (core/install_layout.h says where it is), and runs it.
 #include <dlfcn.h>
 #include <limits.h>
 #include <unistd.h>
@@ -16,7 +16,7 @@
 #include "trainer/runtime/launch_defaults/omp_defaults.h"
 
 int main(int argc, char** argv) {
-  mg::set_omp_defaults();
+  mg::set_omp_defaults(mg::omp_work_of(argc > 1 ? argv[1] : ""));
   if (mg::flush_denormals() == mg::DenormalsSetting::bad_value) {
     // The message of every other bad setting (core/error.h), exit code 2 (kExitBadInput):
     // this launcher links nothing that defines them.

@@ -11,7 +11,9 @@
 #include "core/input_hash.h"
 #include "core/json.h"
 #include "core/sha256.h"
+#include "pipeline/stages/stage_process.h"
 #include "pipeline/stages/work_dir_session.h"
+#include "trainer/runtime/launch_defaults/omp_defaults.h"
 
 namespace mg {
 namespace fs = std::filesystem;
@@ -112,7 +114,17 @@ int run_pipeline(const Config& config, const PipelineRange& range) {
     spdlog::info("[{}/{}] {}: running", i + 1, stages.size(), s.name);
     for (const auto& out : outputs_of(s, config)) remove_stale_partials(out);
     auto t0 = std::chrono::steady_clock::now();
-    int rc = run_stage_logged(s, config, StageArgs(s.pipeline_flags, s.flags));
+    const StageArgs args(s.pipeline_flags, s.flags);
+    // libgomp reads its wait policy once per process, so a stage whose work wants another
+    // policy than this process's runs in a process of its own (omp_defaults.h).
+    int rc = 0;
+    if (omp_defaults_differ(omp_work_of(s.name))) {
+      spdlog::info("{}: in a process of its own, for the OpenMP wait policy of its work", s.name);
+      rc = run_stage_process(config, {s.name, config.in_work_dir("logs/" + s.name + ".config.yaml"), args.as_argv()},
+                             {}, "");
+    } else {
+      rc = run_stage_logged(s, config, args);
+    }
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (rc == kExitStopped) {
       spdlog::warn("{} stopped by a signal after {:.1f} s with its checkpoint saved; the pipeline stops "

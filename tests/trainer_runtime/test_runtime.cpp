@@ -112,15 +112,30 @@ TEST(IntraOpParallelism, OurParallelForLoopsUseTheIntraOpThreads) {
 
 // libgomp reads OMP_WAIT_POLICY when it is loaded; OMP_DISPLAY_ENV=VERBOSE makes it print
 // the spin count it derived (0 for PASSIVE, 300000 when no policy was given, 3e10 for
-// ACTIVE), so this checks that the launcher set the policy before libgomp started.
-TEST(OmpDefaults, LauncherDefaultsToPassiveAndKeepsTheUsersChoice) {
+// ACTIVE), so this checks what the launcher set before libgomp started, per verb: PASSIVE
+// for work beside OpenBLAS, libgomp's own default for VQ-VAE training, the user's
+// policy whenever one was given, and the project's own default replaced when inherited
+// (a stage `pipeline run` started).
+TEST(OmpDefaults, LauncherChoosesThePolicyByTheVerbAndKeepsTheUsersChoice) {
   const std::string bin = motiongpt_bin();
-  CommandResult d = run_command("env -u OMP_WAIT_POLICY OMP_DISPLAY_ENV=VERBOSE " + bin + " --help");
-  EXPECT_EQ(d.exit_code, 0) << d.output;
-  EXPECT_NE(d.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << d.output;
-  CommandResult u = run_command("env OMP_WAIT_POLICY=ACTIVE OMP_DISPLAY_ENV=VERBOSE " + bin + " --help");
-  EXPECT_NE(u.output.find("OMP_WAIT_POLICY = 'ACTIVE'"), std::string::npos) << u.output;
-  EXPECT_EQ(u.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << u.output;
+  auto spin_count = [&](const std::string& env, const std::string& verb) {
+    CommandResult r = run_command("env -u OMP_WAIT_POLICY -u MG_OMP_WAIT_POLICY_DEFAULTED " + env +
+                                  " OMP_DISPLAY_ENV=VERBOSE " + bin + " " + verb + " --help");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const std::string key = "GOMP_SPINCOUNT = '";
+    const size_t at = r.output.find(key);
+    if (at == std::string::npos) return std::string("(no report) ") + r.output;
+    return r.output.substr(at + key.size(), r.output.find('\'', at + key.size()) - at - key.size());
+  };
+  EXPECT_EQ(spin_count("", ""), "0");
+  EXPECT_EQ(spin_count("", "finetune"), "0");
+  EXPECT_EQ(spin_count("", "pipeline run"), "0");
+  EXPECT_EQ(spin_count("", "vqvae-train"), "300000");
+  EXPECT_EQ(spin_count("", "tokenize"), "0");
+  EXPECT_EQ(spin_count("OMP_WAIT_POLICY=PASSIVE MG_OMP_WAIT_POLICY_DEFAULTED=1", "vqvae-train"), "300000");
+  EXPECT_EQ(spin_count("MG_OMP_WAIT_POLICY_DEFAULTED=1", "finetune"), "0");
+  EXPECT_EQ(spin_count("OMP_WAIT_POLICY=PASSIVE", "vqvae-train"), "0");
+  EXPECT_EQ(spin_count("OMP_WAIT_POLICY=ACTIVE", "finetune"), "30000000000");
 }
 
 #if defined(__SSE__) || defined(__x86_64__)
