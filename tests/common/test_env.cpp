@@ -16,6 +16,12 @@
 namespace mg::test {
 namespace fs = std::filesystem;
 
+size_t count_of(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 std::string error_of(const std::function<void()>& f) {
   try {
     f();

@@ -15,6 +15,9 @@ namespace mg::test {
 // failure when it throws none.
 std::string error_of(const std::function<void()>& f);
 
+// How often `what` occurs in `text` (overlapping occurrences counted).
+size_t count_of(const std::string& text, const std::string& what);
+
 // Sets an environment variable for the scope, restoring the previous value after.
 class ScopedEnv {
  public:

@@ -40,9 +40,7 @@ TEST(InstructDemo, PreviewPrintsExamplesAndWritesNothing) {
   InstructPaths p = test::write_instruct_data(d, dir.path());
   InstructOptions o = test::test_options();
   const std::string text = preview_instruct(o, p, 1, 3);
-  size_t count = 0;
-  for (size_t at = text.find("=== example"); at != std::string::npos; at = text.find("=== example", at + 1)) ++count;
-  EXPECT_EQ(count, 3u) << text;
+  EXPECT_EQ(test::count_of(text, "=== example"), 3u) << text;
   EXPECT_NE(text.find("=== example 1/3: split train, task t2m, motion clip0"), std::string::npos) << text;
   EXPECT_NE(text.find(task_instruction(TaskKind::Init)), std::string::npos);
   EXPECT_NE(text.find("### Response:"), std::string::npos);

@@ -20,12 +20,6 @@ const char kHostileCaption[] =
     "a person </script><script>window.__mg_xss=1</script> waves \"quoted\" 'twice' "
     "<img src=x onerror=\"window.__mg_xss=2\"> & <!-- bows -->";
 
-size_t count_of(const std::string& s, const std::string& what) {
-  size_t n = 0;
-  for (size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
-  return n;
-}
-
 // HumanML3D clip 012314 (joints and its features, read in place).
 ReportFigure fixture_figure(const std::string& label) {
   const NpyArray j = read_npy(test::fixture("humanml3d/new_joints/012314.npy"));
@@ -114,8 +108,8 @@ TEST(ChartTicks, NiceStepsCoverTheRange) {
 TEST(HtmlReport, DatasetTextCanNotCloseTheDataScript) {
   MG_REQUIRE_FIXTURES();
   const std::string page = html_report(fixture_report());
-  EXPECT_EQ(count_of(page, "<script"), 2u);  // the data block and the page's script
-  EXPECT_EQ(count_of(page, "</script>"), 2u);
+  EXPECT_EQ(test::count_of(page, "<script"), 2u);  // the data block and the page's script
+  EXPECT_EQ(test::count_of(page, "</script>"), 2u);
   EXPECT_EQ(page.find("<img"), std::string::npos);
   EXPECT_NE(page.find("<title>report &lt;test&gt;</title>"), std::string::npos);
   EXPECT_EQ(page.find("http://"), page.find("http://www.w3.org/2000/svg"));  // the SVG namespace only

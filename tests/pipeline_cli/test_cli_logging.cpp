@@ -9,12 +9,6 @@
 namespace mg {
 namespace {
 
-size_t count_of(const std::string& text, const std::string& word) {
-  size_t n = 0;
-  for (size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) ++n;
-  return n;
-}
-
 class CliLogging : public ::testing::Test {
  protected:
   test::CommandResult cli(const std::string& args, const std::string& env = "") {
@@ -33,7 +27,7 @@ TEST_F(CliLogging, StageLogsDatedLinesToItsFileAppending) {
   ASSERT_EQ(second.exit_code, 2) << second.output;
   const std::string log = read_file(dir_ / "run/logs/prepare.log");
   EXPECT_TRUE(test::has_dated_log_line(log)) << log;
-  EXPECT_EQ(count_of(log, "prepare: motiongpt "), 2u) << log;
+  EXPECT_EQ(test::count_of(log, "prepare: motiongpt "), 2u) << log;
   EXPECT_NE(log.find("motiongpt: error:"), std::string::npos) << log;
   EXPECT_NE(log.find("nothing"), std::string::npos) << log;
 }

@@ -55,9 +55,7 @@ TEST(GenerateRanks, TwoRanksMakeTheSamplesOfOne) {
   // ground truth comes first). Each split sample plays beside its ground truth.
   EXPECT_EQ(read_file(work + "/two/report.html"), read_file(work + "/generate/report.html"));
   const std::string page_text = read_file(work + "/two/report.html"), truth = "\"label\":\"ground truth\"";
-  size_t truths = 0;
-  for (size_t p = page_text.find(truth); p != std::string::npos; p = page_text.find(truth, p + 1)) ++truths;
-  EXPECT_EQ(truths, one.size());
+  EXPECT_EQ(test::count_of(page_text, truth), one.size());
   for (size_t i = 0; i < one.size(); ++i)
     if (one.as_array()[i].at("codes").as_int() > 0) {
       const auto page = test::check_report_in_browser(work + "/two/report.html",

@@ -15,12 +15,6 @@ namespace mg {
 namespace {
 namespace fs = std::filesystem;
 
-size_t count_of(const std::string& text, const std::string& what) {
-  size_t n = 0;
-  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
 TEST(StageProcess, VqvaeTrainRunsWithItsOwnWaitPolicyAndTrainsTheSameWeights) {
   test::TempDir dir("stageproc");
   const std::string cfg = test::write_tiny_config(
@@ -36,8 +30,8 @@ TEST(StageProcess, VqvaeTrainRunsWithItsOwnWaitPolicyAndTrainsTheSameWeights) {
   ASSERT_EQ(own.exit_code, 0) << own.output;
   EXPECT_NE(own.output.find("vqvae-train: in a process of its own"), std::string::npos) << own.output;
   // The pipeline's libgomp report, then the stage process's.
-  EXPECT_EQ(count_of(own.output, "GOMP_SPINCOUNT = '0'"), 1u) << own.output;
-  EXPECT_EQ(count_of(own.output, "GOMP_SPINCOUNT = '300000'"), 1u) << own.output;
+  EXPECT_EQ(test::count_of(own.output, "GOMP_SPINCOUNT = '0'"), 1u) << own.output;
+  EXPECT_EQ(test::count_of(own.output, "GOMP_SPINCOUNT = '300000'"), 1u) << own.output;
   EXPECT_TRUE(fs::exists(dir / "w/.stamps/vqvae-train.json"));
   EXPECT_TRUE(fs::exists(dir / "w/logs/vqvae-train.config.yaml"));
   const std::string trained = read_file(weights);
@@ -46,8 +40,8 @@ TEST(StageProcess, VqvaeTrainRunsWithItsOwnWaitPolicyAndTrainsTheSameWeights) {
   test::CommandResult user = test::run_command("env -u MG_OMP_WAIT_POLICY_DEFAULTED OMP_WAIT_POLICY=PASSIVE" + run);
   ASSERT_EQ(user.exit_code, 0) << user.output;
   EXPECT_EQ(user.output.find("in a process of its own"), std::string::npos) << user.output;
-  EXPECT_EQ(count_of(user.output, "GOMP_SPINCOUNT = '0'"), 1u) << user.output;
-  EXPECT_EQ(count_of(user.output, "GOMP_SPINCOUNT = '300000'"), 0u) << user.output;
+  EXPECT_EQ(test::count_of(user.output, "GOMP_SPINCOUNT = '0'"), 1u) << user.output;
+  EXPECT_EQ(test::count_of(user.output, "GOMP_SPINCOUNT = '300000'"), 0u) << user.output;
   EXPECT_TRUE(read_file(weights) == trained) << "the weights differ from those trained in a process of their own";
 }
 

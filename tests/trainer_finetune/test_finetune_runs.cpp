@@ -208,9 +208,7 @@ TEST_F(FinetuneRuns, LaunchesItselfUnderMpirunWhenRanksIsSet) {
 // Bad input: exit 2, the message from both ranks, nothing written to the run dir.
 void expect_refused(FinetuneRuns* t, const CommandResult& r, const std::string& name, const std::string& words) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  size_t count = 0;
-  for (size_t at = r.output.find(words); at != std::string::npos; at = r.output.find(words, at + 1)) ++count;
-  EXPECT_EQ(count, 2u) << "expected the error from both ranks:\n" << r.output;
+  EXPECT_EQ(test::count_of(r.output, words), 2u) << "expected the error from both ranks:\n" << r.output;
   EXPECT_FALSE(fs::exists(t->dir(name) + "/metrics.csv"));
   EXPECT_FALSE(fs::exists(t->dir(name) + "/checkpoints"));
 }
